@@ -1,0 +1,157 @@
+//! Spatial algebra on 3-vector pairs (Featherstone 2008, ch. 2), no 6x6 matrices.
+//! Motion vectors are `(w, v)`: angular velocity and the linear velocity of the point at the
+//! frame origin; force vectors `(n, f)`: moment about the origin and force. Both expressed in
+//! the frame's axes.
+use crate::Real;
+use nalgebra::{Matrix3, Vector3};
+
+pub type V3 = Vector3<Real>;
+pub type M3 = Matrix3<Real>;
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Motion {
+    pub w: V3,
+    pub v: V3,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Force {
+    pub n: V3,
+    pub f: V3,
+}
+
+/// Rigid transform `X_AB`: the pose of frame B in frame A (`rot` = B's axes in A, `pos` = B's
+/// origin in A).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Xform {
+    pub rot: M3,
+    pub pos: V3,
+}
+
+impl Default for Xform {
+    fn default() -> Self {
+        Xform::IDENTITY
+    }
+}
+
+impl Motion {
+    pub const ZERO: Motion = Motion { w: V3::new(0.0, 0.0, 0.0), v: V3::new(0.0, 0.0, 0.0) };
+    /// Motion cross product `self ×m m`.
+    #[inline]
+    pub fn cross_motion(&self, m: &Motion) -> Motion {
+        Motion { w: self.w.cross(&m.w), v: self.w.cross(&m.v) + self.v.cross(&m.w) }
+    }
+    /// Force cross product `self ×f f`.
+    #[inline]
+    pub fn cross_force(&self, f: &Force) -> Force {
+        Force { n: self.w.cross(&f.n) + self.v.cross(&f.f), f: self.w.cross(&f.f) }
+    }
+    #[inline]
+    pub fn scale(&self, s: Real) -> Motion {
+        Motion { w: self.w * s, v: self.v * s }
+    }
+    #[inline]
+    pub fn add(&self, o: &Motion) -> Motion {
+        Motion { w: self.w + o.w, v: self.v + o.v }
+    }
+    /// `self · f` (power pairing).
+    #[inline]
+    pub fn dot(&self, f: &Force) -> Real {
+        self.w.dot(&f.n) + self.v.dot(&f.f)
+    }
+}
+
+impl Force {
+    pub const ZERO: Force = Force { n: V3::new(0.0, 0.0, 0.0), f: V3::new(0.0, 0.0, 0.0) };
+    #[inline]
+    pub fn add(&self, o: &Force) -> Force {
+        Force { n: self.n + o.n, f: self.f + o.f }
+    }
+}
+
+impl Xform {
+    pub const IDENTITY: Xform = Xform {
+        rot: M3::new(1.0, 0.0, 0.0, 0.0, 1.0, 0.0, 0.0, 0.0, 1.0),
+        pos: V3::new(0.0, 0.0, 0.0),
+    };
+
+    pub fn from_iso(x: &crate::model::Iso) -> Xform {
+        Xform { rot: *x.rotation.to_rotation_matrix().matrix(), pos: x.translation.vector }
+    }
+
+    /// `X_AC = X_AB * X_BC`.
+    #[inline]
+    pub fn compose(&self, bc: &Xform) -> Xform {
+        Xform { rot: self.rot * bc.rot, pos: self.pos + self.rot * bc.pos }
+    }
+
+    #[inline]
+    pub fn point(&self, p: &V3) -> V3 {
+        self.pos + self.rot * p
+    }
+
+    /// With `self = X_PC`: a motion given in P (at P's origin) expressed in C (at C's origin).
+    #[inline]
+    pub fn motion_to_child(&self, m: &Motion) -> Motion {
+        let rt = self.rot.transpose();
+        Motion { w: rt * m.w, v: rt * (m.v + m.w.cross(&self.pos)) }
+    }
+
+    /// With `self = X_PC`: a motion given in C expressed in P.
+    #[inline]
+    pub fn motion_to_parent(&self, m: &Motion) -> Motion {
+        let w = self.rot * m.w;
+        Motion { w, v: self.rot * m.v - w.cross(&self.pos) }
+    }
+
+    /// With `self = X_PC`: a force given in C expressed in P.
+    #[inline]
+    pub fn force_to_parent(&self, f: &Force) -> Force {
+        let ff = self.rot * f.f;
+        Force { n: self.rot * f.n + self.pos.cross(&ff), f: ff }
+    }
+}
+
+/// Spatial inertia of a rigid body: mass, COM `c` and inertia about the COM `ic`, in the
+/// frame's axes.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Inertia {
+    pub m: Real,
+    pub c: V3,
+    pub ic: M3,
+}
+
+/// `|d|^2 I - d d^T` (parallel-axis term per unit mass).
+#[inline]
+pub fn shift(d: &V3) -> M3 {
+    M3::identity() * d.norm_squared() - d * d.transpose()
+}
+
+impl Inertia {
+    pub const ZERO: Inertia = Inertia { m: 0.0, c: V3::new(0.0, 0.0, 0.0), ic: M3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0) };
+
+    /// Momentum `I * m`.
+    #[inline]
+    pub fn mul(&self, mo: &Motion) -> Force {
+        let f = (mo.v + mo.w.cross(&self.c)) * self.m;
+        Force { n: self.ic * mo.w + self.c.cross(&f), f }
+    }
+
+    /// With `x = X_PC` and `self` in C: the same inertia expressed in P.
+    #[inline]
+    pub fn to_parent(&self, x: &Xform) -> Inertia {
+        Inertia { m: self.m, c: x.point(&self.c), ic: x.rot * self.ic * x.rot.transpose() }
+    }
+
+    /// Sum of two inertias in the same frame.
+    #[inline]
+    pub fn add(&self, o: &Inertia) -> Inertia {
+        let m = self.m + o.m;
+        if m == 0.0 {
+            return Inertia::ZERO;
+        }
+        let c = (self.c * self.m + o.c * o.m) / m;
+        let ic = self.ic + shift(&(self.c - c)) * self.m + o.ic + shift(&(o.c - c)) * o.m;
+        Inertia { m, c, ic }
+    }
+}

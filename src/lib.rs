@@ -1,0 +1,13 @@
+//! erector: co-simulation of a shield-TBM segment erector under hybrid
+//! position/force/impedance control (paper `000_9b82d8dfd12a1f67`, DESIGN.md).
+//!
+//! Data flow, one direction: URDF + scenario -> [`model`] (what the controller believes) and
+//! [`plant`] (the rapier3d-f64 truth) -> sim loop -> trace -> reports.
+#![allow(non_snake_case)] // frame letters carry meaning: X_WT, p_WT_W, J_WT_W
+
+pub mod dynamics;
+pub mod model;
+pub mod plant;
+
+/// The one scalar type of the project.
+pub type Real = f64;

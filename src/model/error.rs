@@ -1,0 +1,65 @@
+//! Loading errors: each names the file and the URDF element at fault.
+use std::path::PathBuf;
+
+/// What is wrong with a URDF, naming the element.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+pub enum UrdfIssue {
+    #[error("cannot read the file: {0}")]
+    Unreadable(String),
+    #[error("invalid URDF/XML: {0}")]
+    Parse(String),
+    #[error("the robot has no links")]
+    NoLinks,
+    #[error("link '{0}' is defined twice")]
+    DuplicateLink(String),
+    #[error("joint '{0}' is defined twice")]
+    DuplicateJoint(String),
+    #[error("joint '{joint}': {role} link '{link}' does not exist")]
+    MissingLink { joint: String, role: &'static str, link: String },
+    #[error("link '{link}' is the child of two joints ('{first}' and '{second}')")]
+    TwoParents { link: String, first: String, second: String },
+    #[error("the joints form a cycle through link '{0}'")]
+    Cycle(String),
+    #[error("the robot has several root links: {0}")]
+    SeveralRoots(String),
+    #[error("link '{link}': mass {mass} must be finite and positive")]
+    BadMass { link: String, mass: f64 },
+    #[error("link '{link}': inertia has a non-finite entry")]
+    NonFiniteInertia { link: String },
+    #[error("link '{link}': inertia tensor is not positive definite (principal moments {moments:?})")]
+    InertiaNotPositive { link: String, moments: [f64; 3] },
+    #[error("link '{link}': inertia breaks the triangle inequality (principal moments {moments:?}: each must be <= the sum of the other two)")]
+    InertiaTriangle { link: String, moments: [f64; 3] },
+    #[error("joint '{joint}': type '{kind}' is not supported (use revolute, continuous, prismatic or fixed)")]
+    UnsupportedJoint { joint: String, kind: String },
+    #[error("joint '{joint}': axis {axis:?} has zero or non-finite length")]
+    ZeroAxis { joint: String, axis: [f64; 3] },
+    #[error("joint '{joint}': lower limit {lower} is above upper limit {upper}")]
+    LimitOrder { joint: String, lower: f64, upper: f64 },
+    #[error("joint '{joint}': {what} {value} is not finite")]
+    NonFinite { joint: String, what: &'static str, value: f64 },
+    #[error("link '{link}': {what} is not finite")]
+    NonFiniteLink { link: String, what: &'static str },
+    #[error("link '{link}' (moved by joint '{joint}') has no mass: a moving body needs mass > 0")]
+    MasslessBody { link: String, joint: String },
+    #[error("frame '{0}' is not a link of this robot")]
+    MissingFrame(String),
+}
+
+/// A URDF error with the file it came from.
+#[derive(Debug, Clone, PartialEq, thiserror::Error)]
+#[error("{}: {issue}", file.as_ref().map(|f| f.display().to_string()).unwrap_or_else(|| "<urdf>".into()))]
+pub struct ModelError {
+    pub file: Option<PathBuf>,
+    pub issue: UrdfIssue,
+}
+
+impl ModelError {
+    pub fn new(issue: UrdfIssue) -> Self {
+        ModelError { file: None, issue }
+    }
+    pub fn in_file(mut self, file: impl Into<PathBuf>) -> Self {
+        self.file = Some(file.into());
+        self
+    }
+}
