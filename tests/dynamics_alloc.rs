@@ -21,7 +21,8 @@ static A: Counting = Counting;
 
 #[test]
 fn model_terms_do_not_allocate() {
-    let m = RobotModel::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/erector.urdf")).unwrap();
+    let m =
+        RobotModel::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/erector.urdf")).unwrap();
     let seg = m.frame_id("segment").unwrap();
     let mut d = DynData::new(&m);
     let mut q = [0.1; 7];
@@ -41,5 +42,8 @@ fn model_terms_do_not_allocate() {
     }
     let n = ALLOCS.load(Ordering::SeqCst) - before;
     assert!(acc.is_finite());
-    assert_eq!(n, 0, "{n} heap allocations in 1000 controller-model evaluations");
+    assert_eq!(
+        n, 0,
+        "{n} heap allocations in 1000 controller-model evaluations"
+    );
 }

@@ -19,7 +19,11 @@ fn random_state(m: &RobotModel, rng: &mut ChaCha8Rng) -> (Vec<f64>, Vec<f64>, Ve
         .joints
         .iter()
         .map(|j| {
-            let (lo, hi) = if j.continuous { (-3.1, 3.1) } else { (j.lower, j.upper) };
+            let (lo, hi) = if j.continuous {
+                (-3.1, 3.1)
+            } else {
+                (j.lower, j.upper)
+            };
             rng.random_range(lo..=hi)
         })
         .collect();
@@ -43,7 +47,10 @@ fn crba_is_symmetric_positive_definite_and_matches_rnea_columns() {
         let dm = crba(&m, &mut d, &q).clone();
         // symmetric to round-off, positive definite (Cholesky exists)
         assert!((&dm - dm.transpose()).abs().max() < 1e-9 * dm.abs().max());
-        assert!(dm.clone().cholesky().is_some(), "D(q) not positive definite at {q:?}");
+        assert!(
+            dm.clone().cholesky().is_some(),
+            "D(q) not positive definite at {q:?}"
+        );
         // column i of D = RNEA(q, q̇, e_i) - RNEA(q, q̇, 0)
         let mut b = vec![0.0; n];
         dynamics::bias(&m, &mut d, &q, &qd, &mut b);
@@ -57,7 +64,11 @@ fn crba_is_symmetric_positive_definite_and_matches_rnea_columns() {
             }
         }
         // tolerance: pure round-off in sums of terms up to ~1e4 (kg m^2): 1e-10 relative
-        assert!(rel_err(&cols, &dm) < 1e-10, "D vs RNEA columns: {}", rel_err(&cols, &dm));
+        assert!(
+            rel_err(&cols, &dm) < 1e-10,
+            "D vs RNEA columns: {}",
+            rel_err(&cols, &dm)
+        );
     }
 }
 
@@ -83,7 +94,11 @@ fn rnea_equals_mass_matrix_plus_bias() {
 /// Rotation vector of a small rotation R: vee((R - Rᵀ)/2), exact to O(θ³) (an acos-based
 /// log loses half the digits at θ ~ 1e-6).
 fn log_so3(r: &Matrix3<f64>) -> Vector3<f64> {
-    Vector3::new(r[(2, 1)] - r[(1, 2)], r[(0, 2)] - r[(2, 0)], r[(1, 0)] - r[(0, 1)]) / 2.0
+    Vector3::new(
+        r[(2, 1)] - r[(1, 2)],
+        r[(0, 2)] - r[(2, 0)],
+        r[(1, 0)] - r[(0, 1)],
+    ) / 2.0
 }
 
 #[test]
@@ -111,7 +126,12 @@ fn jacobian_and_jdot_qdot_match_finite_differences() {
             for r in 0..3 {
                 // central differences: O(h^2) truncation plus ~1e-16/h round-off -> 1e-7
                 assert!((j[(r, i)] - dv[r]).abs() < 1e-7, "J v[{r},{i}]");
-                assert!((j[(r + 3, i)] - dw[r]).abs() < 1e-7, "J w[{r},{i}]: {} vs {}", j[(r + 3, i)], dw[r]);
+                assert!(
+                    (j[(r + 3, i)] - dw[r]).abs() < 1e-7,
+                    "J w[{r},{i}]: {} vs {}",
+                    j[(r + 3, i)],
+                    dw[r]
+                );
             }
         }
         // J̇q̇ = d/dt(J) q̇ along q(t) = q + t q̇
@@ -125,7 +145,12 @@ fn jacobian_and_jdot_qdot_match_finite_differences() {
         let jm = jacobian::frame_jacobian(&m, &mut d, &qm, seg).clone();
         let fd = (jp - jm) / (2.0 * h) * DVector::from_row_slice(&qd);
         for r in 0..6 {
-            assert!((jdqd[r] - fd[r]).abs() < 1e-7, "J̇q̇[{r}]: {} vs {}", jdqd[r], fd[r]);
+            assert!(
+                (jdqd[r] - fd[r]).abs() < 1e-7,
+                "J̇q̇[{r}]: {} vs {}",
+                jdqd[r],
+                fd[r]
+            );
         }
     }
 }
@@ -153,7 +178,10 @@ fn coriolis_is_skew_consistent_qd_ddot_minus_2c_qd_is_zero() {
         let rhs = 2.0 * qdv.dot(&DVector::from_vec(c));
         let scale = qdv.dot(&(crba(&m, &mut d, &q).clone() * &qdv)).abs();
         // FD of D: ~1e-9 relative to the kinetic-energy scale q̇ᵀDq̇
-        assert!((lhs - rhs).abs() < 1e-6 * scale, "q̇ᵀḊq̇ = {lhs}, 2q̇ᵀCq̇ = {rhs}");
+        assert!(
+            (lhs - rhs).abs() < 1e-6 * scale,
+            "q̇ᵀḊq̇ = {lhs}, 2q̇ᵀCq̇ = {rhs}"
+        );
     }
 }
 
@@ -176,10 +204,16 @@ fn two_link_arm_matches_closed_form() {
         let d22 = m2 * lc2 * lc2 + i2;
         let dm = crba(&m, &mut d, &q).clone();
         let want = DMatrix::from_row_slice(2, 2, &[d11, d12, d12, d22]);
-        assert!((&dm - &want).abs().max() < 1e-12, "D = {dm}, closed form {want}");
+        assert!(
+            (&dm - &want).abs().max() < 1e-12,
+            "D = {dm}, closed form {want}"
+        );
         // about +y a positive angle turns x towards -z: COM heights are -lc sin(.)
         let h = m2 * l1 * lc2 * s2;
-        let cq = [-h * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]), h * qd[0] * qd[0]];
+        let cq = [
+            -h * (2.0 * qd[0] * qd[1] + qd[1] * qd[1]),
+            h * qd[0] * qd[0],
+        ];
         let phi = [
             -g * (m1 * lc1 * q[0].cos() + m2 * (l1 * q[0].cos() + lc2 * (q[0] + q[1]).cos())),
             -g * m2 * lc2 * (q[0] + q[1]).cos(),
@@ -188,8 +222,18 @@ fn two_link_arm_matches_closed_form() {
         dynamics::coriolis(&m, &mut d, &q, &qd, &mut c);
         dynamics::gravity(&m, &mut d, &q, &mut gv);
         for k in 0..2 {
-            assert!((c[k] - cq[k]).abs() < 1e-12, "C q̇[{k}]: {} vs {}", c[k], cq[k]);
-            assert!((gv[k] - phi[k]).abs() < 1e-12, "φ[{k}]: {} vs {}", gv[k], phi[k]);
+            assert!(
+                (c[k] - cq[k]).abs() < 1e-12,
+                "C q̇[{k}]: {} vs {}",
+                c[k],
+                cq[k]
+            );
+            assert!(
+                (gv[k] - phi[k]).abs() < 1e-12,
+                "φ[{k}]: {} vs {}",
+                gv[k],
+                phi[k]
+            );
         }
     }
 }
@@ -200,7 +244,15 @@ fn erector_start_pose_puts_the_segment_at_the_crown_and_is_well_conditioned() {
     assert_eq!(m.nq(), 7);
     assert_eq!(
         m.joint_names(),
-        ["q0_spine", "q1_shoulder", "q2_elbow", "q3_slide", "q4_roll", "q5_pitch", "q6_yaw"]
+        [
+            "q0_spine",
+            "q1_shoulder",
+            "q2_elbow",
+            "q3_slide",
+            "q4_roll",
+            "q5_pitch",
+            "q6_yaw"
+        ]
     );
     let seg = m.frame_id("segment").unwrap();
     let mut d = DynData::new(&m);
@@ -208,7 +260,11 @@ fn erector_start_pose_puts_the_segment_at_the_crown_and_is_well_conditioned() {
     let j = jacobian::frame_jacobian(&m, &mut d, &q, seg).clone();
     let x = kinematics::frame_pose(&m, &d, seg);
     // COG of the r1 = 2.35, r2 = 2.5, 44° sector: 2.3666 m above the spine, mid-width y = -0.5
-    assert!((x.pos - Vector3::new(0.0, -0.5, 2.366604)).norm() < 1e-6, "{}", x.pos);
+    assert!(
+        (x.pos - Vector3::new(0.0, -0.5, 2.366604)).norm() < 1e-6,
+        "{}",
+        x.pos
+    );
     // T axes = C axes at the crown: x radial (W.z), y axial (W.y), z tangential (-W.x)
     let want = Matrix3::new(0.0, 0.0, -1.0, 0.0, 1.0, 0.0, 1.0, 0.0, 0.0);
     assert!((x.rot - want).abs().max() < 1e-12);

@@ -13,9 +13,15 @@ fn malformed_urdfs_each_give_their_error_naming_file_and_element() {
         let (file, want) = line.split_once('\t').unwrap();
         let path = format!("{DIR}/{file}");
         let err = RobotModel::from_file(&path).expect_err(file).to_string();
-        assert!(err.starts_with(&path), "{file}: error does not name the file: {err}");
+        assert!(
+            err.starts_with(&path),
+            "{file}: error does not name the file: {err}"
+        );
         assert!(err.contains(want), "{file}: got {err:?}, want {want:?}");
-        assert!(!err.contains('\n'), "{file}: error is not one line: {err:?}");
+        assert!(
+            !err.contains('\n'),
+            "{file}: error is not one line: {err:?}"
+        );
         n += 1;
     }
     assert!(n >= 14, "only {n} cases");
@@ -23,8 +29,13 @@ fn malformed_urdfs_each_give_their_error_naming_file_and_element() {
 
 #[test]
 fn unreadable_file_is_an_error_not_a_panic() {
-    let err = RobotModel::from_file("/nonexistent/x.urdf").unwrap_err().to_string();
-    assert!(err.starts_with("/nonexistent/x.urdf: cannot read the file"), "{err}");
+    let err = RobotModel::from_file("/nonexistent/x.urdf")
+        .unwrap_err()
+        .to_string();
+    assert!(
+        err.starts_with("/nonexistent/x.urdf: cannot read the file"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -32,19 +43,28 @@ fn inertial_origin_rotation_is_applied() {
     // two_link.urdf gives link2's I = 0.1 about its frame's x, turned by yaw pi/2: about y
     let m = RobotModel::from_file(format!("{DIR}/two_link.urdf")).unwrap();
     let i = m.bodies[2].inertia;
-    assert!((i[(1, 1)] - 0.1).abs() < 1e-12 && (i[(0, 0)] - 0.005).abs() < 1e-12, "{i}");
+    assert!(
+        (i[(1, 1)] - 0.1).abs() < 1e-12 && (i[(0, 0)] - 0.005).abs() < 1e-12,
+        "{i}"
+    );
 }
 
 #[test]
 fn perturbation_stays_in_bounds_and_is_reproducible() {
     let m = RobotModel::from_file(ERECTOR).unwrap();
     for dist in [Distribution::Uniform, Distribution::TruncatedNormal] {
-        let spec = PerturbSpec { distribution: dist, ..PerturbSpec::default() };
+        let spec = PerturbSpec {
+            distribution: dist,
+            ..PerturbSpec::default()
+        };
         let mut spread = [f64::INFINITY, f64::NEG_INFINITY];
         for seed in 0..200 {
             let (p, f) = m.perturbed(&spec, seed).unwrap();
             for (k, l) in f.links.iter().enumerate() {
-                assert!((0.9..=1.1).contains(&l[0]) && (0.9..=1.1).contains(&l[1]), "{l:?}");
+                assert!(
+                    (0.9..=1.1).contains(&l[0]) && (0.9..=1.1).contains(&l[1]),
+                    "{l:?}"
+                );
                 assert!(l[2..].iter().all(|x| (0.99..=1.01).contains(x)), "{l:?}");
                 let (a, b) = (&m.description.links[k], &p.description.links[k]);
                 assert!((b.mass - a.mass * l[0]).abs() <= 1e-12 * a.mass.max(1.0));

@@ -9,7 +9,12 @@ use crate::Real;
 use nalgebra::{DMatrix, Vector6};
 
 /// `J_WF_W` (6 x n) of frame `frame` into `data.jacobian`; runs forward kinematics for `q`.
-pub fn frame_jacobian<'a>(model: &RobotModel, data: &'a mut DynData, q: &[Real], frame: usize) -> &'a DMatrix<Real> {
+pub fn frame_jacobian<'a>(
+    model: &RobotModel,
+    data: &'a mut DynData,
+    q: &[Real],
+    frame: usize,
+) -> &'a DMatrix<Real> {
     forward_kinematics(model, data, q);
     let p_wf = frame_pose(model, data, frame).pos;
     let fb = model.frames[frame].body;
@@ -37,7 +42,13 @@ pub fn frame_jacobian<'a>(model: &RobotModel, data: &'a mut DynData, q: &[Real],
 
 /// `J̇(q,q̇)q̇` of frame `frame`: the classical acceleration `[a; ω̇]` (in W) of the frame
 /// origin when `q̈ = 0`, without gravity.
-pub fn frame_jdot_qdot(model: &RobotModel, data: &mut DynData, q: &[Real], qd: &[Real], frame: usize) -> Vector6<Real> {
+pub fn frame_jdot_qdot(
+    model: &RobotModel,
+    data: &mut DynData,
+    q: &[Real],
+    qd: &[Real],
+    frame: usize,
+) -> Vector6<Real> {
     let n = model.nq();
     assert!(q.len() == n && qd.len() == n);
     forward_kinematics(model, data, q);

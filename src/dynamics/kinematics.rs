@@ -8,7 +8,9 @@ use crate::Real;
 #[inline]
 pub fn axis_angle(axis: &V3, angle: Real) -> M3 {
     let (s, c) = angle.sin_cos();
-    let k = M3::new(0.0, -axis.z, axis.y, axis.z, 0.0, -axis.x, -axis.y, axis.x, 0.0);
+    let k = M3::new(
+        0.0, -axis.z, axis.y, axis.z, 0.0, -axis.x, -axis.y, axis.x, 0.0,
+    );
     M3::identity() + k * s + k * k * (1.0 - c)
 }
 
@@ -18,8 +20,14 @@ pub fn joint_xform(model: &RobotModel, i: usize, q: Real) -> Xform {
     let j = &model.joints[i];
     let x_pj = Xform::from_iso(&j.X_PJ);
     let x_j = match j.kind {
-        JointKind::Revolute => Xform { rot: axis_angle(&j.axis, q), pos: V3::zeros() },
-        JointKind::Prismatic => Xform { rot: M3::identity(), pos: j.axis * q },
+        JointKind::Revolute => Xform {
+            rot: axis_angle(&j.axis, q),
+            pos: V3::zeros(),
+        },
+        JointKind::Prismatic => Xform {
+            rot: M3::identity(),
+            pos: j.axis * q,
+        },
         JointKind::Fixed => Xform::IDENTITY,
     };
     x_pj.compose(&x_j)

@@ -52,14 +52,24 @@ impl DynData {
         let inertia = model
             .bodies
             .iter()
-            .map(|b| Inertia { m: b.mass, c: b.com, ic: b.inertia })
+            .map(|b| Inertia {
+                m: b.mass,
+                c: b.com,
+                ic: b.inertia,
+            })
             .collect();
         let s = model
             .joints
             .iter()
             .map(|j| match j.kind {
-                JointKind::Revolute => Motion { w: j.axis, v: spatial::V3::zeros() },
-                _ => Motion { w: spatial::V3::zeros(), v: j.axis },
+                JointKind::Revolute => Motion {
+                    w: j.axis,
+                    v: spatial::V3::zeros(),
+                },
+                _ => Motion {
+                    w: spatial::V3::zeros(),
+                    v: j.axis,
+                },
             })
             .collect();
         DynData {

@@ -35,24 +35,39 @@ impl Default for Xform {
 }
 
 impl Motion {
-    pub const ZERO: Motion = Motion { w: V3::new(0.0, 0.0, 0.0), v: V3::new(0.0, 0.0, 0.0) };
+    pub const ZERO: Motion = Motion {
+        w: V3::new(0.0, 0.0, 0.0),
+        v: V3::new(0.0, 0.0, 0.0),
+    };
     /// Motion cross product `self ×m m`.
     #[inline]
     pub fn cross_motion(&self, m: &Motion) -> Motion {
-        Motion { w: self.w.cross(&m.w), v: self.w.cross(&m.v) + self.v.cross(&m.w) }
+        Motion {
+            w: self.w.cross(&m.w),
+            v: self.w.cross(&m.v) + self.v.cross(&m.w),
+        }
     }
     /// Force cross product `self ×f f`.
     #[inline]
     pub fn cross_force(&self, f: &Force) -> Force {
-        Force { n: self.w.cross(&f.n) + self.v.cross(&f.f), f: self.w.cross(&f.f) }
+        Force {
+            n: self.w.cross(&f.n) + self.v.cross(&f.f),
+            f: self.w.cross(&f.f),
+        }
     }
     #[inline]
     pub fn scale(&self, s: Real) -> Motion {
-        Motion { w: self.w * s, v: self.v * s }
+        Motion {
+            w: self.w * s,
+            v: self.v * s,
+        }
     }
     #[inline]
     pub fn add(&self, o: &Motion) -> Motion {
-        Motion { w: self.w + o.w, v: self.v + o.v }
+        Motion {
+            w: self.w + o.w,
+            v: self.v + o.v,
+        }
     }
     /// `self · f` (power pairing).
     #[inline]
@@ -62,10 +77,16 @@ impl Motion {
 }
 
 impl Force {
-    pub const ZERO: Force = Force { n: V3::new(0.0, 0.0, 0.0), f: V3::new(0.0, 0.0, 0.0) };
+    pub const ZERO: Force = Force {
+        n: V3::new(0.0, 0.0, 0.0),
+        f: V3::new(0.0, 0.0, 0.0),
+    };
     #[inline]
     pub fn add(&self, o: &Force) -> Force {
-        Force { n: self.n + o.n, f: self.f + o.f }
+        Force {
+            n: self.n + o.n,
+            f: self.f + o.f,
+        }
     }
 }
 
@@ -76,13 +97,19 @@ impl Xform {
     };
 
     pub fn from_iso(x: &crate::model::Iso) -> Xform {
-        Xform { rot: *x.rotation.to_rotation_matrix().matrix(), pos: x.translation.vector }
+        Xform {
+            rot: *x.rotation.to_rotation_matrix().matrix(),
+            pos: x.translation.vector,
+        }
     }
 
     /// `X_AC = X_AB * X_BC`.
     #[inline]
     pub fn compose(&self, bc: &Xform) -> Xform {
-        Xform { rot: self.rot * bc.rot, pos: self.pos + self.rot * bc.pos }
+        Xform {
+            rot: self.rot * bc.rot,
+            pos: self.pos + self.rot * bc.pos,
+        }
     }
 
     #[inline]
@@ -94,21 +121,30 @@ impl Xform {
     #[inline]
     pub fn motion_to_child(&self, m: &Motion) -> Motion {
         let rt = self.rot.transpose();
-        Motion { w: rt * m.w, v: rt * (m.v + m.w.cross(&self.pos)) }
+        Motion {
+            w: rt * m.w,
+            v: rt * (m.v + m.w.cross(&self.pos)),
+        }
     }
 
     /// With `self = X_PC`: a motion given in C expressed in P.
     #[inline]
     pub fn motion_to_parent(&self, m: &Motion) -> Motion {
         let w = self.rot * m.w;
-        Motion { w, v: self.rot * m.v - w.cross(&self.pos) }
+        Motion {
+            w,
+            v: self.rot * m.v - w.cross(&self.pos),
+        }
     }
 
     /// With `self = X_PC`: a force given in C expressed in P.
     #[inline]
     pub fn force_to_parent(&self, f: &Force) -> Force {
         let ff = self.rot * f.f;
-        Force { n: self.rot * f.n + self.pos.cross(&ff), f: ff }
+        Force {
+            n: self.rot * f.n + self.pos.cross(&ff),
+            f: ff,
+        }
     }
 }
 
@@ -128,19 +164,30 @@ pub fn shift(d: &V3) -> M3 {
 }
 
 impl Inertia {
-    pub const ZERO: Inertia = Inertia { m: 0.0, c: V3::new(0.0, 0.0, 0.0), ic: M3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0) };
+    pub const ZERO: Inertia = Inertia {
+        m: 0.0,
+        c: V3::new(0.0, 0.0, 0.0),
+        ic: M3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
 
     /// Momentum `I * m`.
     #[inline]
     pub fn mul(&self, mo: &Motion) -> Force {
         let f = (mo.v + mo.w.cross(&self.c)) * self.m;
-        Force { n: self.ic * mo.w + self.c.cross(&f), f }
+        Force {
+            n: self.ic * mo.w + self.c.cross(&f),
+            f,
+        }
     }
 
     /// With `x = X_PC` and `self` in C: the same inertia expressed in P.
     #[inline]
     pub fn to_parent(&self, x: &Xform) -> Inertia {
-        Inertia { m: self.m, c: x.point(&self.c), ic: x.rot * self.ic * x.rot.transpose() }
+        Inertia {
+            m: self.m,
+            c: x.point(&self.c),
+            ic: x.rot * self.ic * x.rot.transpose(),
+        }
     }
 
     /// Sum of two inertias in the same frame.

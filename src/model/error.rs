@@ -15,9 +15,17 @@ pub enum UrdfIssue {
     #[error("joint '{0}' is defined twice")]
     DuplicateJoint(String),
     #[error("joint '{joint}': {role} link '{link}' does not exist")]
-    MissingLink { joint: String, role: &'static str, link: String },
+    MissingLink {
+        joint: String,
+        role: &'static str,
+        link: String,
+    },
     #[error("link '{link}' is the child of two joints ('{first}' and '{second}')")]
-    TwoParents { link: String, first: String, second: String },
+    TwoParents {
+        link: String,
+        first: String,
+        second: String,
+    },
     #[error("the joints form a cycle through link '{0}'")]
     Cycle(String),
     #[error("the robot has several root links: {0}")]
@@ -26,7 +34,9 @@ pub enum UrdfIssue {
     BadMass { link: String, mass: f64 },
     #[error("link '{link}': inertia has a non-finite entry")]
     NonFiniteInertia { link: String },
-    #[error("link '{link}': inertia tensor is not positive definite (principal moments {moments:?})")]
+    #[error(
+        "link '{link}': inertia tensor is not positive definite (principal moments {moments:?})"
+    )]
     InertiaNotPositive { link: String, moments: [f64; 3] },
     #[error("link '{link}': inertia breaks the triangle inequality (principal moments {moments:?}: each must be <= the sum of the other two)")]
     InertiaTriangle { link: String, moments: [f64; 3] },
@@ -35,9 +45,17 @@ pub enum UrdfIssue {
     #[error("joint '{joint}': axis {axis:?} has zero or non-finite length")]
     ZeroAxis { joint: String, axis: [f64; 3] },
     #[error("joint '{joint}': lower limit {lower} is above upper limit {upper}")]
-    LimitOrder { joint: String, lower: f64, upper: f64 },
+    LimitOrder {
+        joint: String,
+        lower: f64,
+        upper: f64,
+    },
     #[error("joint '{joint}': {what} {value} is not finite")]
-    NonFinite { joint: String, what: &'static str, value: f64 },
+    NonFinite {
+        joint: String,
+        what: &'static str,
+        value: f64,
+    },
     #[error("link '{link}': {what} is not finite")]
     NonFiniteLink { link: String, what: &'static str },
     #[error("link '{link}' (moved by joint '{joint}') has no mass: a moving body needs mass > 0")]

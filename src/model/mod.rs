@@ -153,10 +153,16 @@ pub fn check_inertia(link: &str, inertia: &Matrix3<Real>) -> Result<(), UrdfIssu
     }
     let m = principal_moments(inertia);
     if m[0] <= 0.0 {
-        return Err(UrdfIssue::InertiaNotPositive { link: link.into(), moments: m });
+        return Err(UrdfIssue::InertiaNotPositive {
+            link: link.into(),
+            moments: m,
+        });
     }
     if m[2] > (m[0] + m[1]) * (1.0 + 1e-9) {
-        return Err(UrdfIssue::InertiaTriangle { link: link.into(), moments: m });
+        return Err(UrdfIssue::InertiaTriangle {
+            link: link.into(),
+            moments: m,
+        });
     }
     Ok(())
 }
@@ -181,7 +187,10 @@ impl RobotDescription {
             let inl = &l.inertial;
             let mass = inl.mass.value;
             if !mass.is_finite() || mass < 0.0 {
-                return Err(e(UrdfIssue::BadMass { link: l.name.clone(), mass }));
+                return Err(e(UrdfIssue::BadMass {
+                    link: l.name.clone(),
+                    mass,
+                }));
             }
             if !finite3(&inl.origin.xyz.0) || !finite3(&inl.origin.rpy.0) {
                 return Err(e(UrdfIssue::NonFiniteLink {
@@ -219,7 +228,11 @@ impl RobotDescription {
             }
             let find = |role: &'static str, name: &str| {
                 index.get(name).copied().ok_or_else(|| {
-                    e(UrdfIssue::MissingLink { joint: j.name.clone(), role, link: name.into() })
+                    e(UrdfIssue::MissingLink {
+                        joint: j.name.clone(),
+                        role,
+                        link: name.into(),
+                    })
                 })
             };
             let parent = find("parent", &j.parent.link)?;
@@ -257,7 +270,10 @@ impl RobotDescription {
             } else {
                 let n = a.norm();
                 if !(n.is_finite() && n > 1e-12) {
-                    return Err(e(UrdfIssue::ZeroAxis { joint: j.name.clone(), axis: j.axis.xyz.0 }));
+                    return Err(e(UrdfIssue::ZeroAxis {
+                        joint: j.name.clone(),
+                        axis: j.axis.xyz.0,
+                    }));
                 }
                 a / n
             };
@@ -268,15 +284,31 @@ impl RobotDescription {
             } else if kind != JointKind::Fixed {
                 for (what, v) in [("lower limit", lower), ("upper limit", upper)] {
                     if v.is_nan() {
-                        return Err(e(UrdfIssue::NonFinite { joint: j.name.clone(), what, value: v }));
+                        return Err(e(UrdfIssue::NonFinite {
+                            joint: j.name.clone(),
+                            what,
+                            value: v,
+                        }));
                     }
                 }
                 if lower > upper {
-                    return Err(e(UrdfIssue::LimitOrder { joint: j.name.clone(), lower, upper }));
+                    return Err(e(UrdfIssue::LimitOrder {
+                        joint: j.name.clone(),
+                        lower,
+                        upper,
+                    }));
                 }
             }
-            let effort = if j.limit.effort > 0.0 { j.limit.effort } else { Real::INFINITY };
-            let velocity = if j.limit.velocity > 0.0 { j.limit.velocity } else { Real::INFINITY };
+            let effort = if j.limit.effort > 0.0 {
+                j.limit.effort
+            } else {
+                Real::INFINITY
+            };
+            let velocity = if j.limit.velocity > 0.0 {
+                j.limit.velocity
+            } else {
+                Real::INFINITY
+            };
             let damping = j.dynamics.as_ref().map(|d| d.damping).unwrap_or(0.0);
             if !damping.is_finite() || damping < 0.0 {
                 return Err(e(UrdfIssue::NonFinite {
@@ -300,7 +332,9 @@ impl RobotDescription {
                 damping,
             });
         }
-        let roots: Vec<usize> = (0..links.len()).filter(|&l| child_of[l].is_none()).collect();
+        let roots: Vec<usize> = (0..links.len())
+            .filter(|&l| child_of[l].is_none())
+            .collect();
         if roots.is_empty() {
             // every link has a parent: there must be a cycle
             return Err(e(UrdfIssue::Cycle(links[0].name.clone())));
@@ -335,7 +369,12 @@ impl RobotDescription {
             return Err(e(UrdfIssue::Cycle(links[joints[k].child].name.clone())));
         }
         let joints = order.into_iter().map(|k| joints[k].clone()).collect();
-        Ok(RobotDescription { name: robot.name.clone(), links, joints, root })
+        Ok(RobotDescription {
+            name: robot.name.clone(),
+            links,
+            joints,
+            root,
+        })
     }
 }
 
@@ -430,7 +469,11 @@ impl RobotModel {
             .links
             .iter()
             .enumerate()
-            .map(|(l, spec)| Frame { name: spec.name.clone(), body: link_body[l], X_BF: link_x[l] })
+            .map(|(l, spec)| Frame {
+                name: spec.name.clone(),
+                body: link_body[l],
+                X_BF: link_x[l],
+            })
             .collect();
         Ok(RobotModel {
             name: desc.name.clone(),
@@ -477,7 +520,9 @@ impl RobotModel {
                     q,
                 )),
             ),
-            JointKind::Prismatic => Iso::from_parts(Translation3::from(j.axis * q), UnitQuaternion::identity()),
+            JointKind::Prismatic => {
+                Iso::from_parts(Translation3::from(j.axis * q), UnitQuaternion::identity())
+            }
             JointKind::Fixed => Iso::identity(),
         }
     }
@@ -496,8 +541,12 @@ pub fn parse_urdf(text: &str) -> Result<urdf_rs::Robot, ModelError> {
     let parsed = std::panic::catch_unwind(|| urdf_rs::read_from_string(text));
     match parsed {
         Ok(Ok(r)) => Ok(r),
-        Ok(Err(err)) => Err(ModelError::new(UrdfIssue::Parse(one_line(&err.to_string())))),
-        Err(_) => Err(ModelError::new(UrdfIssue::Parse("the XML parser failed on this input".into()))),
+        Ok(Err(err)) => Err(ModelError::new(UrdfIssue::Parse(one_line(
+            &err.to_string(),
+        )))),
+        Err(_) => Err(ModelError::new(UrdfIssue::Parse(
+            "the XML parser failed on this input".into(),
+        ))),
     }
 }
 

@@ -39,7 +39,12 @@ pub struct PerturbSpec {
 
 impl Default for PerturbSpec {
     fn default() -> Self {
-        PerturbSpec { mass: 0.10, inertia: 0.10, length: 0.01, distribution: Distribution::Uniform }
+        PerturbSpec {
+            mass: 0.10,
+            inertia: 0.10,
+            length: 0.01,
+            distribution: Distribution::Uniform,
+        }
     }
 }
 
@@ -104,7 +109,11 @@ pub fn perturb_description(
 
 impl RobotModel {
     /// The controller's mismatched copy of this model (paper §3.7).
-    pub fn perturbed(&self, spec: &PerturbSpec, seed: u64) -> Result<(RobotModel, PerturbFactors), ModelError> {
+    pub fn perturbed(
+        &self,
+        spec: &PerturbSpec,
+        seed: u64,
+    ) -> Result<(RobotModel, PerturbFactors), ModelError> {
         let (d, f) = perturb_description(&self.description, spec, seed);
         let mut m = RobotModel::compile(d)?;
         m.gravity = self.gravity;

@@ -1,1 +1,1 @@
-pub fn stub(){}
+pub fn stub() {}

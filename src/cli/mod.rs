@@ -1,0 +1,50 @@
+//! Command-line interface: one small module a command, each `pub fn run(args) -> Result<()>`;
+//! only `main` turns errors into exit codes (0 ok, 1 a run failed or diverged, 2 bad input).
+pub mod model;
+
+use clap::{Parser, Subcommand};
+
+/// A bad-input error: exit code 2.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct InputError(pub String);
+
+#[derive(Parser, Debug)]
+#[command(
+    name = "erector",
+    version,
+    about = "Co-simulation of a shield-TBM segment erector under hybrid position/force/impedance control"
+)]
+pub struct Cli {
+    #[command(subcommand)]
+    pub command: Command,
+}
+
+#[derive(Subcommand, Debug)]
+pub enum Command {
+    /// Inspect or validate a robot URDF (the controller's model of it).
+    #[command(subcommand)]
+    Model(model::ModelCmd),
+}
+
+pub fn run(cli: Cli) -> anyhow::Result<()> {
+    match cli.command {
+        Command::Model(c) => model::run(c),
+    }
+}
+
+/// Parses `v,v,...` into numbers.
+pub fn parse_list(s: &str) -> Result<Vec<f64>, String> {
+    s.split(',')
+        .map(|t| {
+            t.trim()
+                .parse::<f64>()
+                .map_err(|_| format!("'{t}' is not a number"))
+        })
+        .collect()
+}
+
+/// A run that completed but failed its criteria or diverged: exit code 1.
+#[derive(Debug, thiserror::Error)]
+#[error("{0}")]
+pub struct RunFailed(pub String);

@@ -1,0 +1,191 @@
+//! `erector model inspect|check URDF`: what the controller's model makes of a URDF.
+use super::{parse_list, InputError};
+use crate::dynamics::{self, crba::crba, jacobian, DynData};
+use crate::model::RobotModel;
+use clap::{Args, Subcommand};
+use serde::Serialize;
+use std::path::PathBuf;
+
+#[derive(Subcommand, Debug)]
+pub enum ModelCmd {
+    /// Print joint names, D(q), C(q,q̇)q̇, φ(q), the frame Jacobian, J̇q̇, the frame pose and
+    /// the condition number of its 6x6 block.
+    ///
+    /// Example: erector model inspect models/erector.urdf --q 0,0.1,0,0.2,0,0,0 --json
+    Inspect(InspectArgs),
+    /// Validate a URDF only (exit 0 if the model loads, 2 with the error otherwise).
+    ///
+    /// Example: erector model check models/erector.urdf
+    Check { urdf: PathBuf },
+}
+
+#[derive(Args, Debug)]
+pub struct InspectArgs {
+    pub urdf: PathBuf,
+    /// Joint positions, comma separated, URDF order (default all zero).
+    #[arg(long, allow_hyphen_values = true)]
+    pub q: Option<String>,
+    /// Joint velocities, comma separated (default all zero).
+    #[arg(long, allow_hyphen_values = true)]
+    pub qd: Option<String>,
+    /// The frame (URDF link) of the Jacobian and pose.
+    #[arg(long, default_value = "segment")]
+    pub frame: String,
+    /// Print JSON instead of text.
+    #[arg(long)]
+    pub json: bool,
+}
+
+#[derive(Serialize)]
+struct Pose {
+    position: [f64; 3],
+    rotation: [[f64; 3]; 3],
+}
+
+#[derive(Serialize)]
+struct Inspect {
+    joint_names: Vec<String>,
+    q: Vec<f64>,
+    qd: Vec<f64>,
+    mass_matrix: Vec<Vec<f64>>,
+    coriolis: Vec<f64>,
+    gravity: Vec<f64>,
+    friction: Vec<f64>,
+    frame: String,
+    jacobian: Vec<Vec<f64>>,
+    jdot_qdot: Vec<f64>,
+    segment_pose: Pose,
+    /// Condition number of the 6x6 block of the Jacobian over the joints after the first
+    /// (q1..q6 of the erector: q0 is fixed during a placement).
+    condition_number: f64,
+}
+
+fn load(path: &PathBuf) -> anyhow::Result<RobotModel> {
+    RobotModel::from_file(path).map_err(|e| InputError(e.to_string()).into())
+}
+
+fn vector(arg: &Option<String>, n: usize, what: &str, file: &PathBuf) -> anyhow::Result<Vec<f64>> {
+    match arg {
+        None => Ok(vec![0.0; n]),
+        Some(s) => {
+            let v = parse_list(s).map_err(|e| InputError(format!("--{what}: {e}")))?;
+            if v.len() != n || v.iter().any(|x| !x.is_finite()) {
+                return Err(InputError(format!(
+                    "--{what}: expected {n} finite values (the movable joints of {}), got {}",
+                    file.display(),
+                    v.len()
+                ))
+                .into());
+            }
+            Ok(v)
+        }
+    }
+}
+
+/// Condition number of the 6 x 6 Jacobian block over joints `1..7` (or all six joints of a
+/// six-joint robot); `inf` if the robot has fewer than six joints.
+pub fn condition_number(j: &nalgebra::DMatrix<f64>) -> f64 {
+    let n = j.ncols();
+    if n < 6 {
+        return f64::INFINITY;
+    }
+    let first = n - 6;
+    let sv = j.columns(first, 6).into_owned().singular_values();
+    sv.max() / sv.min()
+}
+
+pub fn run(cmd: ModelCmd) -> anyhow::Result<()> {
+    match cmd {
+        ModelCmd::Check { urdf } => {
+            let m = load(&urdf)?;
+            println!(
+                "{}: ok, robot '{}', {} movable joints ({}), {} links",
+                urdf.display(),
+                m.name,
+                m.nq(),
+                m.joint_names().join(", "),
+                m.frames.len()
+            );
+            Ok(())
+        }
+        ModelCmd::Inspect(a) => {
+            let m = load(&a.urdf)?;
+            let n = m.nq();
+            let q = vector(&a.q, n, "q", &a.urdf)?;
+            let qd = vector(&a.qd, n, "qd", &a.urdf)?;
+            let frame = m
+                .frame_id(&a.frame)
+                .map_err(|e| InputError(format!("{}: {}", a.urdf.display(), e.issue)))?;
+            let mut d = DynData::new(&m);
+            let dm = crba(&m, &mut d, &q).clone();
+            let (mut c, mut g, mut f) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
+            dynamics::coriolis(&m, &mut d, &q, &qd, &mut c);
+            dynamics::gravity(&m, &mut d, &q, &mut g);
+            m.friction(&qd, &mut f);
+            let j = jacobian::frame_jacobian(&m, &mut d, &q, frame).clone();
+            let x = dynamics::kinematics::frame_pose(&m, &d, frame);
+            let jd = jacobian::frame_jdot_qdot(&m, &mut d, &q, &qd, frame);
+            let rows = |mm: &nalgebra::DMatrix<f64>| {
+                (0..mm.nrows())
+                    .map(|r| mm.row(r).iter().copied().collect())
+                    .collect()
+            };
+            let out = Inspect {
+                joint_names: m.joint_names().iter().map(|s| s.to_string()).collect(),
+                q,
+                qd,
+                mass_matrix: rows(&dm),
+                coriolis: c,
+                gravity: g,
+                friction: f,
+                frame: a.frame.clone(),
+                jacobian: rows(&j),
+                jdot_qdot: jd.iter().copied().collect(),
+                segment_pose: Pose {
+                    position: [x.pos.x, x.pos.y, x.pos.z],
+                    rotation: [0, 1, 2].map(|r| [0, 1, 2].map(|k| x.rot[(r, k)])),
+                },
+                condition_number: condition_number(&j),
+            };
+            if a.json {
+                println!("{}", serde_json::to_string_pretty(&out)?);
+            } else {
+                print_text(&out);
+            }
+            Ok(())
+        }
+    }
+}
+
+fn print_text(o: &Inspect) {
+    let v = |x: &[f64]| {
+        x.iter()
+            .map(|v| format!("{v:12.5}"))
+            .collect::<Vec<_>>()
+            .join(" ")
+    };
+    println!("joints: {}", o.joint_names.join(", "));
+    println!("q:  {}", v(&o.q));
+    println!("qd: {}", v(&o.qd));
+    println!("mass matrix D(q):");
+    for r in &o.mass_matrix {
+        println!("  {}", v(r));
+    }
+    println!("coriolis C(q,qd)qd: {}", v(&o.coriolis));
+    println!("gravity phi(q):     {}", v(&o.gravity));
+    println!("friction Fv qd:     {}", v(&o.friction));
+    println!("jacobian of '{}' (rows vx vy vz wx wy wz, in W):", o.frame);
+    for r in &o.jacobian {
+        println!("  {}", v(r));
+    }
+    println!("jdot_qdot: {}", v(&o.jdot_qdot));
+    println!(
+        "pose of '{}': position {}",
+        o.frame,
+        v(&o.segment_pose.position)
+    );
+    for r in &o.segment_pose.rotation {
+        println!("  {}", v(r));
+    }
+    println!("condition number (6x6 block): {:.3}", o.condition_number);
+}
