@@ -9,6 +9,7 @@ pub mod cli;
 pub mod dynamics;
 pub mod model;
 pub mod plant;
+pub mod scenario;
 
 /// The one scalar type of the project.
 pub type Real = f64;

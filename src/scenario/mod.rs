@@ -1,0 +1,495 @@
+//! Scenarios (`scenarios/*.toml`): serde types with defaults for everything but what defines
+//! the case, validation, and `--set key.path=value` overrides.
+//!
+//! Units are in the key names (`_m`, `_s`, `_n`, `_rad`, `_deg`, `_hz`, ...). Frames as
+//! DESIGN.md §2: W tunnel frame, C constraint frame (x radial, y thrust, z = x × y).
+mod load;
+
+pub use load::{load_scenario, parse_scenario, ScenarioError};
+
+use crate::model::perturb::PerturbSpec;
+use crate::Real;
+use serde::{Deserialize, Serialize};
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name of the case (default output directory `results/<name>/`).
+    pub name: String,
+    #[serde(default)]
+    pub description: String,
+    /// Robot URDF, relative to the scenario file.
+    #[serde(default = "default_urdf")]
+    pub urdf: String,
+    /// Seed of every random draw of the run (model error, sensor noise).
+    #[serde(default = "one")]
+    pub seed: u64,
+    /// `engine`: rapier's contact solver; `analytic`: paper eq. (2)-(6).
+    #[serde(default)]
+    pub contact: ContactMode,
+    #[serde(default)]
+    pub sim: Sim,
+    #[serde(default)]
+    pub robot: Robot,
+    #[serde(default)]
+    pub model_error: ModelError,
+    #[serde(default)]
+    pub segment: Segment,
+    #[serde(default)]
+    pub ring: Ring,
+    #[serde(default)]
+    pub cylinders: Cylinders,
+    #[serde(default)]
+    pub analytic: Analytic,
+    #[serde(default)]
+    pub sensor: Sensor,
+    #[serde(default)]
+    pub encoder: Encoder,
+    #[serde(default)]
+    pub controller: Controller,
+}
+
+fn default_urdf() -> String {
+    "../models/erector.urdf".into()
+}
+fn one() -> u64 {
+    1
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactMode {
+    #[default]
+    Engine,
+    Analytic,
+}
+
+/// Plant stepping.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sim {
+    /// Plant (engine) step (s).
+    pub dt_s: Real,
+    /// End time (s).
+    pub t_end_s: Real,
+    /// Rapier solver iterations per step.
+    pub solver_iterations: usize,
+    /// Rapier `static_contact_softness` natural frequency (Hz) and damping ratio.
+    pub contact_natural_frequency_hz: Real,
+    pub contact_damping_ratio: Real,
+    /// Health: stop if any |q̇| exceeds this (rad/s or m/s).
+    pub max_joint_speed: Real,
+}
+
+impl Default for Sim {
+    fn default() -> Self {
+        Sim {
+            dt_s: 0.001,
+            t_end_s: 14.0,
+            solver_iterations: 4,
+            contact_natural_frequency_hz: 60.0,
+            contact_damping_ratio: 10.0,
+            max_joint_speed: 5.0,
+        }
+    }
+}
+
+/// The robot's placement and start configuration.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Robot {
+    /// Rotation around the spine (slot around the ring), fixed during a placement (rad).
+    pub q0_rad: Real,
+    /// Start configuration of q1..q6 (rad or m).
+    pub q_start: [Real; 6],
+    /// Frame names in the URDF.
+    pub sensor_link: String,
+    pub segment_link: String,
+}
+
+impl Default for Robot {
+    fn default() -> Self {
+        Robot {
+            q0_rad: 0.0,
+            q_start: [0.0; 6],
+            sensor_link: "sensor".into(),
+            segment_link: "segment".into(),
+        }
+    }
+}
+
+/// Paper §3.7: the controller's model is a perturbed copy of the URDF.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ModelError {
+    pub enabled: bool,
+    #[serde(flatten)]
+    pub spec: PerturbSpec,
+}
+
+impl Default for ModelError {
+    fn default() -> Self {
+        ModelError {
+            enabled: true,
+            spec: PerturbSpec::default(),
+        }
+    }
+}
+
+/// The segment being placed: a hollow-cylinder sector (paper Fig. 6).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Segment {
+    pub r1_m: Real,
+    pub r2_m: Real,
+    pub phi_deg: Real,
+    pub w_m: Real,
+    /// Convex pieces along the arc of the collider compound.
+    pub pieces: usize,
+}
+
+impl Default for Segment {
+    fn default() -> Self {
+        Segment {
+            r1_m: 2.35,
+            r2_m: 2.50,
+            phi_deg: 44.0,
+            w_m: 1.0,
+            pieces: 24,
+        }
+    }
+}
+
+/// The ring already built: `count` segments with joint gaps.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Ring {
+    /// Axial position (W.y) of the ring face where the new segment first meets it (m).
+    pub face_y_m: Real,
+    /// Misalignment about C.x (the paper's "yaw", rad) and about C.z (rad).
+    pub rot_x_rad: Real,
+    pub rot_z_rad: Real,
+    /// Radial offset of the ring relative to the segment's slot (m, along C.x).
+    pub radial_offset_m: Real,
+    pub segments: usize,
+    /// Gap between neighbouring ring segments (m, at the mean radius).
+    pub joint_gap_m: Real,
+    /// Ring width along the tunnel (m).
+    pub width_m: Real,
+}
+
+impl Default for Ring {
+    fn default() -> Self {
+        Ring {
+            face_y_m: 0.25,
+            rot_x_rad: 0.05,
+            rot_z_rad: 0.0,
+            radial_offset_m: 0.0,
+            segments: 8,
+            joint_gap_m: 0.005,
+            width_m: 1.0,
+        }
+    }
+}
+
+/// The hydraulic thrust cylinders (paper §2.3): velocity-commanded tips along W.y.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Cylinders {
+    pub count: usize,
+    /// Radius of the cylinder axes around the spine (m); default (r1 + r2) / 2.
+    pub radius_m: Option<Real>,
+    /// Angle of cylinder 0 from the crown, and spacing (deg); angles turn about +W.y.
+    pub angle0_deg: Real,
+    pub spacing_deg: Option<Real>,
+    pub tip_radius_m: Real,
+    pub tip_mass_kg: Real,
+    /// Gap between the tips and the segment's rear face at t = 0 (m).
+    pub start_gap_m: Real,
+    /// Schedule: the tips advance at `speed_m_s` from `start_s` until `stroke_m` is used,
+    /// then hold.
+    pub start_s: Real,
+    pub speed_m_s: Real,
+    pub stroke_m: Real,
+    /// Relief pressure × piston area (N).
+    pub force_limit_n: Real,
+    /// Oil-column stiffness (N/m) and the valve's damping (N s/m).
+    pub stiffness_n_m: Real,
+    pub damping_n_s_m: Real,
+}
+
+impl Default for Cylinders {
+    fn default() -> Self {
+        Cylinders {
+            count: 16,
+            radius_m: None,
+            angle0_deg: 11.25,
+            spacing_deg: None,
+            tip_radius_m: 0.05,
+            tip_mass_kg: 20.0,
+            start_gap_m: 0.375,
+            start_s: 0.0,
+            speed_m_s: 0.078125,
+            stroke_m: 1.0,
+            force_limit_n: 700.0,
+            stiffness_n_m: 2.0e7,
+            damping_n_s_m: 2.0e4,
+        }
+    }
+}
+
+/// Analytic contact law, paper eq. (2)-(3).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Analytic {
+    /// `unilateral` (push only, default) or `exact` (eq. 3 as written: pulls before contact).
+    pub law: ContactLaw,
+    pub ring: ContactParams,
+    pub tips: ContactParams,
+    /// Optional Coulomb friction coefficient (0: normal force only, as the paper).
+    pub friction: Real,
+}
+
+impl Default for Analytic {
+    fn default() -> Self {
+        Analytic {
+            law: ContactLaw::Unilateral,
+            ring: ContactParams {
+                alpha_per_m: 1.0e4,
+                ke_n_m: 2.0e6,
+                de_n_s_m: 2.0e4,
+            },
+            tips: ContactParams {
+                alpha_per_m: 1.0e4,
+                ke_n_m: 2.0e6,
+                de_n_s_m: 2.0e4,
+            },
+            friction: 0.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ContactLaw {
+    #[default]
+    Unilateral,
+    Exact,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct ContactParams {
+    /// Steepness of the switching function g (1/m).
+    pub alpha_per_m: Real,
+    pub ke_n_m: Real,
+    pub de_n_s_m: Real,
+}
+
+/// The 6-axis F/T sensor in S.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Sensor {
+    /// White noise standard deviation per axis (N, N m).
+    pub noise_force_n: Real,
+    pub noise_torque_nm: Real,
+    /// Constant bias (N, N m), in S.
+    pub bias_force_n: [Real; 3],
+    pub bias_torque_nm: [Real; 3],
+    /// First-order low-pass cut-off (Hz); 0 = off.
+    pub lowpass_hz: Real,
+    /// Probability per sample that a reading is lost (NaN).
+    pub dropout_probability: Real,
+}
+
+impl Default for Sensor {
+    fn default() -> Self {
+        Sensor {
+            noise_force_n: 0.0,
+            noise_torque_nm: 0.0,
+            bias_force_n: [0.0; 3],
+            bias_torque_nm: [0.0; 3],
+            lowpass_hz: 0.0,
+            dropout_probability: 0.0,
+        }
+    }
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Encoder {
+    /// Quantization step of q (rad or m); 0 = exact.
+    pub quantization: Real,
+    /// White noise on q and q̇ (standard deviations).
+    pub noise_q: Real,
+    pub noise_qd: Real,
+}
+
+/// Which law drives a C axis.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum Law {
+    Position,
+    Force,
+    Impedance,
+}
+
+/// The hybrid controller (paper §3); defaults are paper §3.7 and DESIGN.md §7.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Controller {
+    pub rate_hz: Real,
+    /// Law of each C axis: translations x, y, z and rotations rx, ry, rz.
+    pub laws: Laws,
+    /// Desired contact force on the segment along C.y (N) (what the sensor should read).
+    pub f_d_n: Real,
+    pub selection: Selection,
+    pub position: PositionGains,
+    pub force: ForceGains,
+    pub impedance: ImpedanceGains,
+    /// Damped least-squares inverse of J when its condition number exceeds `cond_max`.
+    pub cond_max: Real,
+    pub damping_lambda: Real,
+    /// Integral action on the position-controlled axes (1/s^3 per m); 0 = off (paper).
+    pub position_ki: Real,
+}
+
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Laws {
+    pub x: Law,
+    pub y: Law,
+    pub z: Law,
+    pub rx: Law,
+    pub ry: Law,
+    pub rz: Law,
+}
+
+/// Eq. (16)-(18): smooth selection triggered by the C.y force.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct Selection {
+    /// Upper threshold (N) and lower threshold (N) of eq. (16).
+    pub f_ref1_n: Real,
+    pub f_ref2_n: Real,
+    /// Steepness (1/N) of eq. (17).
+    pub alpha_per_n: Real,
+}
+
+impl Default for Selection {
+    fn default() -> Self {
+        Selection {
+            f_ref1_n: 20.0,
+            f_ref2_n: -20.0,
+            alpha_per_n: 0.02,
+        }
+    }
+}
+
+/// Eq. (19)-(20).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct PositionGains {
+    pub p_l: Real,
+    pub d_l: Real,
+    pub p_o: Real,
+    pub d_o: Real,
+}
+
+impl Default for PositionGains {
+    fn default() -> Self {
+        PositionGains {
+            p_l: 10.0,
+            d_l: 6.3,
+            p_o: 10.0,
+            d_o: 6.3,
+        }
+    }
+}
+
+/// Eq. (22)-(23).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ForceGains {
+    pub p_fp: Real,
+    pub d_f: Real,
+    pub p_f: Real,
+    pub p_i: Real,
+}
+
+impl Default for ForceGains {
+    fn default() -> Self {
+        ForceGains {
+            p_fp: 10.0,
+            d_f: 6.3,
+            p_f: 5.0e-3,
+            p_i: 5.0e-3,
+        }
+    }
+}
+
+/// Eq. (24): translational (z) and rotational impedance.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ImpedanceGains {
+    pub m_li: Real,
+    pub d_li: Real,
+    pub p_li: Real,
+    pub m_oi: Real,
+    pub d_oi: Real,
+    pub p_oi: Real,
+}
+
+impl Default for ImpedanceGains {
+    fn default() -> Self {
+        ImpedanceGains {
+            m_li: 100.0,
+            d_li: 250.0,
+            p_li: 500.0,
+            m_oi: 300.0,
+            d_oi: 50000.0,
+            p_oi: 100.0,
+        }
+    }
+}
+
+impl Default for Laws {
+    fn default() -> Self {
+        use Law::*;
+        Laws {
+            x: Position,
+            y: Force,
+            z: Impedance,
+            rx: Impedance,
+            ry: Position,
+            rz: Impedance,
+        }
+    }
+}
+
+impl Default for Controller {
+    fn default() -> Self {
+        Controller {
+            rate_hz: 1000.0,
+            laws: Laws::default(),
+            f_d_n: 500.0,
+            selection: Selection::default(),
+            position: PositionGains::default(),
+            force: ForceGains::default(),
+            impedance: ImpedanceGains::default(),
+            cond_max: 100.0,
+            damping_lambda: 0.05,
+            position_ki: 0.0,
+        }
+    }
+}
+
+impl Cylinders {
+    pub fn radius(&self, seg: &Segment) -> Real {
+        self.radius_m.unwrap_or((seg.r1_m + seg.r2_m) / 2.0)
+    }
+    pub fn spacing_deg(&self) -> Real {
+        self.spacing_deg
+            .unwrap_or(360.0 / self.count.max(1) as Real)
+    }
+}

@@ -1,0 +1,206 @@
+//! The proof that the controller's model and the rapier plant read the URDF the same way.
+use erector::dynamics::{self, crba::crba, kinematics, DynData};
+use erector::model::{self, RobotModel};
+use erector::plant::Plant;
+use nalgebra::{DMatrix, DVector};
+use rand::{Rng, SeedableRng};
+use rand_chacha::ChaCha8Rng;
+
+const ERECTOR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/models/erector.urdf");
+
+fn load() -> (RobotModel, urdf_rs::Robot) {
+    let robot = model::read_urdf(ERECTOR.as_ref()).unwrap();
+    (RobotModel::from_urdf(&robot).unwrap(), robot)
+}
+
+fn random_q(m: &RobotModel, rng: &mut ChaCha8Rng, q0: f64) -> Vec<f64> {
+    let mut q: Vec<f64> = m
+        .joints
+        .iter()
+        .map(|j| {
+            if j.continuous {
+                0.0
+            } else {
+                rng.random_range(0.7 * j.lower..0.7 * j.upper)
+            }
+        })
+        .collect();
+    q[0] = q0;
+    q
+}
+
+#[test]
+fn every_link_pose_matches_our_forward_kinematics() {
+    let (m, robot) = load();
+    let mut rng = ChaCha8Rng::seed_from_u64(10);
+    let mut d = DynData::new(&m);
+    for q0 in [0.0, 0.7, -2.0] {
+        let mut plant = Plant::new(&m, Some(&robot), &[(0, q0)], 1e-3);
+        let q = random_q(&m, &mut rng, q0);
+        plant.set_state(&q, &[0.0; 7]);
+        let qp = plant.q();
+        for k in 0..7 {
+            assert!(
+                (qp[k] - q[k]).abs() < 1e-12,
+                "q[{k}]: engine {} set {}",
+                qp[k],
+                q[k]
+            );
+        }
+        kinematics::forward_kinematics(&m, &mut d, &q);
+        for (l, link) in m.description.links.iter().enumerate() {
+            let f = m.frame_id(&link.name).unwrap();
+            let x = kinematics::frame_pose(&m, &d, f);
+            let e = plant.link_pose(l);
+            let dp = (e.translation.vector - x.pos).norm();
+            let dr = (e.rotation.to_rotation_matrix().matrix() - x.rot)
+                .abs()
+                .max();
+            // both are exact compositions of the same transforms: round-off only
+            assert!(
+                dp < 1e-9 && dr < 1e-9,
+                "link {}: dp {dp}, dr {dr}",
+                link.name
+            );
+        }
+    }
+}
+
+#[test]
+fn engine_damping_is_the_urdf_damping() {
+    let (m, robot) = load();
+    let plant = Plant::new(&m, Some(&robot), &[(0, 0.0)], 1e-3);
+    let d = plant.damping();
+    assert_eq!(d[0], 0.0, "locked q0 has no DOF");
+    for k in 1..7 {
+        assert_eq!(d[k], m.joints[k].damping, "joint {}", m.joints[k].name);
+    }
+}
+
+/// From rest, gravity plus a torque: the engine's q̈ over one step equals
+/// D⁻¹(τ - φ) of the unperturbed model on q1..q6 (q0 locked).
+#[test]
+fn engine_acceleration_from_rest_matches_model() {
+    let (m, robot) = load();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let mut d = DynData::new(&m);
+    let dt = 1e-3;
+    let mut worst: f64 = 0.0;
+    for trial in 0..8 {
+        let q0 = [0.0, 0.5, -1.0, 2.5][trial % 4];
+        let q = random_q(&m, &mut rng, q0);
+        let tau: Vec<f64> = (0..7)
+            .map(|k| {
+                if k == 0 {
+                    0.0
+                } else {
+                    rng.random_range(-2000.0..2000.0)
+                }
+            })
+            .collect();
+        let mut plant = Plant::new(&m, Some(&robot), &[(0, q0)], dt);
+        plant.set_damping(&[0.0; 7]); // friction is not part of D⁻¹(τ - φ)
+        plant.set_state(&q, &[0.0; 7]);
+        plant.set_torques(&tau);
+        plant.step();
+        let qdd_engine: Vec<f64> = plant.qd()[1..].iter().map(|v| v / dt).collect();
+        let dm = crba(&m, &mut d, &q).clone();
+        let mut phi = vec![0.0; 7];
+        dynamics::gravity(&m, &mut d, &q, &mut phi);
+        let d6 = dm.view((1, 1), (6, 6)).into_owned();
+        let rhs = DVector::from_iterator(6, (1..7).map(|k| tau[k] - phi[k]));
+        let want = d6.lu().solve(&rhs).unwrap();
+        let err = (DVector::from_vec(qdd_engine.clone()) - &want).abs().max() / want.abs().max();
+        worst = worst.max(err);
+        // measured worst 5.2e-6 (rapier's semi-implicit multibody step against the exact
+        // q̈(0)); 5e-5 leaves 10x margin. A mis-read axis, frame or inertia gives errors of
+        // 1e-4 (parry's eigensolver on the sensor disc gave 7.6e-5) to order 1.
+        assert!(
+            err < 5e-5,
+            "trial {trial}: relative error {err}\n engine {qdd_engine:?}\n model {want}"
+        );
+    }
+    eprintln!("worst relative q̈ error engine vs model: {worst:.2e}");
+    let _ = DMatrix::<f64>::zeros(1, 1);
+}
+
+#[test]
+fn rapier_mass_properties_reproduce_every_urdf_inertia() {
+    // regression: parry's with_inertia_matrix got the turned sensor disc 45% wrong
+    let (m, _) = load();
+    for l in &m.description.links {
+        let mp = erector::plant::mass_properties(l.mass, &l.com, &l.inertia);
+        let back: nalgebra::Matrix3<f64> = mp.reconstruct_inertia_matrix().into();
+        let err = (back - l.inertia).abs().max() / l.inertia.abs().max();
+        assert!(err < 1e-12, "{}: {err}", l.name);
+        assert!((mp.mass() - l.mass).abs() < 1e-9 * l.mass);
+    }
+}
+
+/// Energy of a passive, undamped engine run: T + V from our model along the engine's
+/// trajectory. Returns (max |E - E0|, peak kinetic energy).
+fn passive_run(dt: f64, gravity: bool, t_end: f64) -> (f64, f64) {
+    let (m, robot) = load();
+    let mut d = DynData::new(&m);
+    let mut plant = Plant::new(&m, Some(&robot), &[(0, 0.0)], dt);
+    if !gravity {
+        plant.world.gravity = rapier3d_f64::math::Vector::new(0.0, 0.0, 0.0);
+    }
+    plant.set_damping(&[0.0; 7]);
+    plant.set_state(
+        &[0.0, 0.1, -0.1, 0.1, 0.05, -0.05, 0.05],
+        &[0.0, 0.1, -0.1, 0.05, 0.1, 0.1, -0.1],
+    );
+    let mut energy = |plant: &Plant| {
+        let (q, qd) = (plant.q(), plant.qd());
+        let dm = crba(&m, &mut d, &q).clone();
+        let v = DVector::from_vec(qd);
+        let t = 0.5 * v.dot(&(&dm * &v));
+        let pot: f64 = m
+            .bodies
+            .iter()
+            .enumerate()
+            .map(|(b, body)| -body.mass * m.gravity.dot(&d.x_world[b].point(&body.com)))
+            .sum();
+        (t, if gravity { pot } else { 0.0 })
+    };
+    let (t0, v0) = energy(&plant);
+    let (mut dev, mut t_max): (f64, f64) = (0.0, t0);
+    for _ in 0..(t_end / dt).round() as usize {
+        plant.step();
+        let (t, v) = energy(&plant);
+        dev = dev.max((t + v - t0 - v0).abs());
+        t_max = t_max.max(t);
+        let q = plant.q();
+        for k in 1..7 {
+            assert!(
+                q[k] > m.joints[k].lower + 1e-3 && q[k] < m.joints[k].upper - 1e-3,
+                "joint {k} reached its limit"
+            );
+        }
+    }
+    (dev, t_max)
+}
+
+/// Torque-free, gravity-free motion keeps its kinetic energy; under gravity (the arm falls
+/// for 0.35 s, no limit reached) the energy error is the first-order error of rapier's
+/// semi-implicit Euler step: it shrinks 4x when dt shrinks 4x. A modelling error (a wrong
+/// inertia, axis or frame) would not vanish with dt.
+#[test]
+fn passive_undamped_engine_run_conserves_energy() {
+    let (dev, t_max) = passive_run(1e-3, false, 1.0);
+    eprintln!("no gravity: |ΔE| {dev:.3e} J, T {t_max:.2} J");
+    // measured 8.5e-5 J of 29.9 J (2.8e-6 relative): 1e-4 relative allowed
+    assert!(dev < 1e-4 * t_max, "kinetic energy drift {dev} of {t_max}");
+    let (dev1, t1) = passive_run(1e-3, true, 0.35);
+    let (dev4, _) = passive_run(2.5e-4, true, 0.35);
+    eprintln!("gravity: |ΔE| {dev1:.3e} J at dt 1 ms, {dev4:.3e} J at 0.25 ms, peak T {t1:.1} J");
+    assert!(t1 > 100.0, "the arm must really fall: peak T {t1} J");
+    // measured 8.2 J of 15371 J (5.3e-4) at 1 ms: 5e-3 allowed; convergence ratio near 4
+    assert!(dev1 < 5e-3 * t1, "energy error {dev1} J vs peak T {t1} J");
+    let ratio = dev1 / dev4;
+    assert!(
+        (3.0..5.0).contains(&ratio),
+        "energy error does not converge at first order: ratio {ratio}"
+    );
+}
