@@ -10,6 +10,8 @@ pub mod dynamics;
 pub mod model;
 pub mod plant;
 pub mod scenario;
+pub mod scene;
+pub mod sim;
 
 /// The one scalar type of the project.
 pub type Real = f64;

@@ -2,13 +2,30 @@
 use std::process::Command;
 
 fn erector(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_erector")).args(args).current_dir(env!("CARGO_MANIFEST_DIR")).output().unwrap()
+    Command::new(env!("CARGO_BIN_EXE_erector"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
 }
 
 #[test]
 fn inspect_json_has_every_term_with_its_shape() {
-    let out = erector(&["model", "inspect", "models/erector.urdf", "--q", "0,0.1,-0.1,0.1,0,0,0.05", "--qd", "0,0.1,0,0,0,0,0", "--json"]);
-    assert!(out.status.success(), "{}", String::from_utf8_lossy(&out.stderr));
+    let out = erector(&[
+        "model",
+        "inspect",
+        "models/erector.urdf",
+        "--q",
+        "0,0.1,-0.1,0.1,0,0,0.05",
+        "--qd",
+        "0,0.1,0,0,0,0,0",
+        "--json",
+    ]);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     let v: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
     assert_eq!(v["joint_names"].as_array().unwrap().len(), 7);
     let mm = v["mass_matrix"].as_array().unwrap();
@@ -23,7 +40,11 @@ fn inspect_json_has_every_term_with_its_shape() {
     let c = v["condition_number"].as_f64().unwrap();
     assert!(c > 1.0 && c < 100.0, "{c}");
     // q̇1 = 0.1 makes a nonzero Coriolis term
-    assert!(v["coriolis"].as_array().unwrap().iter().any(|x| x.as_f64().unwrap().abs() > 1e-3));
+    assert!(v["coriolis"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .any(|x| x.as_f64().unwrap().abs() > 1e-3));
 }
 
 #[test]
@@ -32,7 +53,10 @@ fn bad_urdf_and_bad_q_exit_2_with_one_line() {
     assert_eq!(out.status.code(), Some(2));
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(err.trim().lines().count(), 1, "{err}");
-    assert!(err.contains("tests/urdf/bad_zero_axis.urdf") && err.contains("joint 'j2'"), "{err}");
+    assert!(
+        err.contains("tests/urdf/bad_zero_axis.urdf") && err.contains("joint 'j2'"),
+        "{err}"
+    );
     let out = erector(&["model", "inspect", "models/erector.urdf", "--q", "1,2"]);
     assert_eq!(out.status.code(), Some(2));
     assert!(String::from_utf8_lossy(&out.stderr).contains("expected 7 finite values"));

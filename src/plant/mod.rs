@@ -9,6 +9,8 @@
 //! (revolute) or forces at one point (prismatic): rapier has no generalized-force API.
 //!
 //! This module and [`crate::scene`] are the only places that convert glam <-> nalgebra.
+pub mod env;
+
 use crate::model::{Iso, JointKind, RobotDescription, RobotModel};
 use crate::Real;
 use nalgebra::{Isometry3, Matrix3, Vector3};

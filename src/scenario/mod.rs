@@ -146,6 +146,8 @@ pub struct Segment {
     pub w_m: Real,
     /// Convex pieces along the arc of the collider compound.
     pub pieces: usize,
+    /// Mass (kg); its inertia follows from the sector geometry (uniform density).
+    pub mass_kg: Real,
 }
 
 impl Default for Segment {
@@ -156,6 +158,7 @@ impl Default for Segment {
             phi_deg: 44.0,
             w_m: 1.0,
             pieces: 24,
+            mass_kg: 1200.0,
         }
     }
 }
@@ -248,6 +251,9 @@ pub struct Analytic {
     pub tips: ContactParams,
     /// Optional Coulomb friction coefficient (0: normal force only, as the paper).
     pub friction: Real,
+    /// `exact` law only: points farther than this from the environment feel no force (m);
+    /// eq. (3) as written pulls with about `Ke / (π α)` at any distance.
+    pub exact_cutoff_m: Real,
 }
 
 impl Default for Analytic {
@@ -256,8 +262,8 @@ impl Default for Analytic {
             law: ContactLaw::Unilateral,
             ring: ContactParams {
                 alpha_per_m: 1.0e4,
-                ke_n_m: 2.0e6,
-                de_n_s_m: 2.0e4,
+                ke_n_m: 5.0e7,
+                de_n_s_m: 5.0e5,
             },
             tips: ContactParams {
                 alpha_per_m: 1.0e4,
@@ -265,6 +271,7 @@ impl Default for Analytic {
                 de_n_s_m: 2.0e4,
             },
             friction: 0.0,
+            exact_cutoff_m: 0.01,
         }
     }
 }
@@ -277,6 +284,8 @@ pub enum ContactLaw {
     Exact,
 }
 
+/// One contact source's law. For the ring, `ke_n_m` and `de_n_s_m` are the whole leading
+/// face's (flush contact); they are shared equally by the face's sample points.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactParams {
@@ -491,5 +500,12 @@ impl Cylinders {
     pub fn spacing_deg(&self) -> Real {
         self.spacing_deg
             .unwrap_or(360.0 / self.count.max(1) as Real)
+    }
+}
+
+impl Scenario {
+    /// All defaults (the paper's case) under a name.
+    pub fn default_named(name: &str) -> Scenario {
+        toml::from_str(&format!("name = {:?}", name)).expect("defaults deserialize")
     }
 }

@@ -1,0 +1,569 @@
+//! The tunnel scene in the rapier world: the segment's compound collider on the segment
+//! link, the ring already built (one fixed body), the thrust cylinders (dynamic tips on
+//! prismatic impulse joints with a force-limited position motor: the oil column and the
+//! relief valve), and contact in two modes (DESIGN.md §5):
+//! - `engine`: rapier's solver; the wrench on the segment is summed from the solver
+//!   manifolds (normal impulse / dt at each solver contact);
+//! - `analytic`: solver groups switch off the engine's response between the segment and the
+//!   environment (geometry stays); paper eq. (2)-(3) give each contact's normal force from
+//!   parry point projections (penetration, normal, point), applied as external forces on the
+//!   segment (eq. 4-6 follow from the rigid body) and, reversed, on the tips.
+//!
+//! Both modes report, per source (ring, each acting tip), the force on the segment, its
+//! application point and the penetration, measured the same way (parry projections).
+use super::{groups, Plant};
+use crate::model::Iso;
+use crate::scenario::{Analytic, ContactLaw, ContactMode, ContactParams, Scenario};
+use crate::scene::{self, Cylinder, RingGeometry, Sector};
+use crate::Real;
+use nalgebra::{Point3, Vector3};
+use rapier3d_f64::math::{Pose, Vector};
+use rapier3d_f64::prelude::*;
+
+type V3 = Vector3<Real>;
+
+fn v(x: &V3) -> Vector {
+    Vector::new(x.x, x.y, x.z)
+}
+fn n(x: Vector) -> V3 {
+    V3::new(x.x, x.y, x.z)
+}
+
+/// Eq. (2): smooth switching function `g = atan(α (x - x_e)) / π + 1/2`, with `delta = x - x_e`
+/// the penetration (positive inside the environment).
+pub fn switching(alpha: Real, delta: Real) -> Real {
+    (alpha * delta).atan() / std::f64::consts::PI + 0.5
+}
+
+/// Eq. (3) normal force magnitude for penetration `delta` and its rate `delta_dot`
+/// (`x_e` stationary). `Exact`: as written (pulls for `delta < 0`); `Unilateral`: zero
+/// for `delta <= 0` and never negative.
+pub fn normal_force(law: ContactLaw, p: &ContactParams, delta: Real, delta_dot: Real) -> Real {
+    let f = switching(p.alpha_per_m, delta) * (p.ke_n_m * delta + p.de_n_s_m * delta_dot);
+    match law {
+        ContactLaw::Exact => f,
+        ContactLaw::Unilateral => {
+            if delta > 0.0 {
+                f.max(0.0)
+            } else {
+                0.0
+            }
+        }
+    }
+}
+
+/// One contact source's state over the last step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactSource {
+    /// Force on the segment (N, W).
+    pub force_W: V3,
+    /// Application point (W): force-weighted mean of the contact points (the deepest point
+    /// when there is no force).
+    pub point_W: V3,
+    /// Largest penetration (m, >= 0).
+    pub penetration_m: Real,
+}
+
+/// A thrust cylinder in the world.
+#[derive(Debug, Clone)]
+pub struct Tip {
+    pub cylinder: Cylinder,
+    pub body: RigidBodyHandle,
+    pub collider: ColliderHandle,
+    /// The prismatic joint of an acting cylinder (idle ones are fixed bodies).
+    pub joint: Option<ImpulseJointHandle>,
+    /// Motor target stroke (m) and the cylinder's own force (N, from the motor impulse).
+    pub stroke_cmd_m: Real,
+    pub cylinder_force_n: Real,
+}
+
+/// Everything the environment adds to the plant.
+pub struct Environment {
+    pub mode: ContactMode,
+    pub analytic: Analytic,
+    pub sector: Sector,
+    pub pieces: usize,
+    pub segment_link: usize,
+    pub segment_body: RigidBodyHandle,
+    pub segment_collider: ColliderHandle,
+    segment_link_id: usize,
+    pub ring: RingGeometry,
+    pub ring_body: RigidBodyHandle,
+    pub ring_collider: ColliderHandle,
+    ring_shape: SharedShape,
+    pub tips: Vec<Tip>,
+    /// Indices in `tips` of the cylinders that act on the segment.
+    pub acting: Vec<usize>,
+    /// Leading-face sample points in T (compound vertices on y = +w/2).
+    face_points_T: Vec<V3>,
+    cyl: crate::scenario::Cylinders,
+    /// Per-source reports of the last step: `[ring, acting tips...]`.
+    pub sources: Vec<ContactSource>,
+}
+
+impl Environment {
+    /// Adds the scene to `plant` (whose segment link must already carry the scenario's
+    /// segment inertia).
+    pub fn build(plant: &mut Plant, sc: &Scenario, segment_link: usize) -> Environment {
+        let sector = Sector::from_segment(&sc.segment);
+        let pieces = sc.segment.pieces;
+        let w = &mut plant.world;
+        let segment_body = plant.link_bodies[segment_link];
+        let analytic_mode = sc.contact == ContactMode::Analytic;
+        let env_groups = groups::RING | groups::TIPS;
+        // analytic: no solver response between the segment and the ring/tips
+        let solver = |member: Group, no: Group| {
+            if analytic_mode {
+                InteractionGroups::new(member, Group::ALL.difference(no), InteractionTestMode::And)
+            } else {
+                InteractionGroups::all()
+            }
+        };
+        let seg_col = ColliderBuilder::new(sector.compound(pieces))
+            .density(0.0)
+            .friction(sc.analytic.friction)
+            .collision_groups(InteractionGroups::new(
+                groups::SEGMENT,
+                env_groups,
+                InteractionTestMode::And,
+            ))
+            .solver_groups(solver(groups::SEGMENT, env_groups));
+        let segment_collider = w
+            .colliders
+            .insert_with_parent(seg_col, segment_body, &mut w.bodies);
+        let (_, segment_link_id) = w
+            .multibody_joints
+            .get(MultibodyJointHandle(segment_body.0))
+            .expect("segment link is in the multibody");
+        let X_WT0: Iso = (*w.bodies[segment_body].position()).into();
+        // the ring: one fixed body, one compound collider of all its pieces
+        let ring = scene::ring(&sc.ring, &sector, pieces, sc.robot.q0_rad, &X_WT0);
+        let ring_body = w
+            .bodies
+            .insert(RigidBodyBuilder::fixed().pose(ring.X_WR.into()));
+        let mut parts = Vec::new();
+        for p in &ring.pieces {
+            if let Some(c) = p.shape.as_compound() {
+                for (x, s) in c.shapes() {
+                    let xp: Iso = (*x).into();
+                    parts.push((Pose::from(p.X_RP * xp), s.clone()));
+                }
+            }
+        }
+        let ring_shape = SharedShape::compound(parts);
+        let ring_col = ColliderBuilder::new(ring_shape.clone())
+            .friction(sc.analytic.friction)
+            .collision_groups(InteractionGroups::new(
+                groups::RING,
+                groups::SEGMENT | groups::ROBOT,
+                InteractionTestMode::And,
+            ))
+            .solver_groups(solver(groups::RING, groups::SEGMENT));
+        let ring_collider = w
+            .colliders
+            .insert_with_parent(ring_col, ring_body, &mut w.bodies);
+        // thrust cylinders
+        let y_rear = X_WT0.translation.vector.y - sector.w / 2.0;
+        let cyls = scene::cylinders(&sc.cylinders, &sc.segment, &sector, &X_WT0, y_rear);
+        let c = &sc.cylinders;
+        let mut tips = Vec::new();
+        let mut acting = Vec::new();
+        for cyl in cyls {
+            let p0 = v(&cyl.p0_W);
+            let ball = ColliderBuilder::ball(c.tip_radius_m)
+                .density(0.0)
+                .friction(sc.analytic.friction)
+                .collision_groups(InteractionGroups::new(
+                    groups::TIPS,
+                    groups::SEGMENT | groups::ROBOT,
+                    InteractionTestMode::And,
+                ))
+                .solver_groups(solver(groups::TIPS, groups::SEGMENT));
+            let (body, joint) = if cyl.acts {
+                let inertia = 0.4 * c.tip_mass_kg * c.tip_radius_m.powi(2);
+                let body = w.bodies.insert(
+                    RigidBodyBuilder::dynamic()
+                        .translation(p0)
+                        .can_sleep(false)
+                        .lock_rotations()
+                        .additional_mass_properties(MassProperties::new(
+                            Vector::ZERO,
+                            c.tip_mass_kg,
+                            Vector::splat(inertia),
+                        )),
+                );
+                let base = w.bodies.insert(RigidBodyBuilder::fixed().translation(p0));
+                let joint = PrismaticJointBuilder::new(Vector::Y)
+                    .limits([0.0, c.stroke_m])
+                    .motor_model(MotorModel::ForceBased)
+                    .set_motor(0.0, 0.0, c.stiffness_n_m, c.damping_n_s_m)
+                    .motor_max_force(c.force_limit_n)
+                    .contacts_enabled(false);
+                let jh = w.impulse_joints.insert(base, body, joint, true);
+                (body, Some(jh))
+            } else {
+                (
+                    w.bodies.insert(RigidBodyBuilder::fixed().translation(p0)),
+                    None,
+                )
+            };
+            let collider = w.colliders.insert_with_parent(ball, body, &mut w.bodies);
+            if cyl.acts {
+                acting.push(tips.len());
+            }
+            tips.push(Tip {
+                cylinder: cyl,
+                body,
+                collider,
+                joint,
+                stroke_cmd_m: 0.0,
+                cylinder_force_n: 0.0,
+            });
+        }
+        let face_points_T = sector.face_points(pieces, sector.w / 2.0);
+        let sources = vec![ContactSource::default(); 1 + acting.len()];
+        plant.refresh_mass_properties();
+        Environment {
+            mode: sc.contact,
+            analytic: sc.analytic.clone(),
+            sector,
+            pieces,
+            segment_link,
+            segment_body,
+            segment_collider,
+            segment_link_id,
+            ring,
+            ring_body,
+            ring_collider,
+            ring_shape,
+            tips,
+            acting,
+            face_points_T,
+            cyl: sc.cylinders.clone(),
+            sources,
+        }
+    }
+
+    /// Pose of the segment frame T in W.
+    pub fn segment_pose(&self, plant: &Plant) -> Iso {
+        (*plant.world.bodies[self.segment_body].position()).into()
+    }
+
+    /// Twist of the segment at its COM `[v; ω]` (W), from the multibody Jacobian (link
+    /// body velocities lag a substep).
+    pub fn segment_twist(&self, plant: &Plant) -> (V3, V3, V3) {
+        let (mb, _) = plant
+            .world
+            .multibody_joints
+            .get(MultibodyJointHandle(self.segment_body.0))
+            .unwrap();
+        let t = mb.body_jacobian(self.segment_link_id) * mb.generalized_velocity();
+        let com = n(plant.world.bodies[self.segment_body]
+            .mass_properties()
+            .world_com);
+        (V3::new(t[0], t[1], t[2]), V3::new(t[3], t[4], t[5]), com)
+    }
+
+    /// Velocity of the segment's material point at `p` (W).
+    fn segment_velocity_at(&self, twist: &(V3, V3, V3), p: &V3) -> V3 {
+        twist.0 + twist.1.cross(&(p - twist.2))
+    }
+
+    /// Advances the cylinders' motor targets to time `t` (relief valve: the target never
+    /// leads the tip by more than `force_limit / stiffness`).
+    pub fn command_cylinders(&mut self, plant: &mut Plant, t: Real) {
+        let sched = scene::stroke_command(&self.cyl, t);
+        let lead = self.cyl.force_limit_n / self.cyl.stiffness_n_m;
+        for k in &self.acting {
+            let tip = &mut self.tips[*k];
+            let y = plant.world.bodies[tip.body].translation().y;
+            let stroke = y - tip.cylinder.p0_W.y;
+            let cmd = sched.min(stroke + lead);
+            tip.stroke_cmd_m = cmd;
+            if let Some(j) = tip.joint {
+                let joint = plant.world.impulse_joints.get_mut(j, false).unwrap();
+                joint.data.set_motor(
+                    JointAxis::LinX,
+                    cmd,
+                    self.cyl.speed_m_s
+                        * (sched < self.cyl.stroke_m && t >= self.cyl.start_s) as u8 as Real,
+                    self.cyl.stiffness_n_m,
+                    self.cyl.damping_n_s_m,
+                );
+            }
+        }
+    }
+
+    /// Penetration, outward normal (direction that pushes the segment out) and point of each
+    /// leading-face sample point against the ring, for points inside or within `max_dist` of
+    /// it. `f(point_W, delta, n_out_W)`; `delta > 0` inside the ring.
+    fn ring_probe(&self, X_WT: &Iso, max_dist: Real, mut f: impl FnMut(V3, Real, V3)) {
+        let x_wr: Pose = self.ring.X_WR.into();
+        // parry's max-distance pruning also drops inside points deeper than it: search a
+        // band much deeper than any contact (0.1 m), then filter outside points
+        let band = max_dist.max(0.1);
+        for p_T in &self.face_points_T {
+            let p = X_WT.transform_point(&Point3::from(*p_T)).coords;
+            let Some(proj) = self
+                .ring_shape
+                .project_point_with_max_dist(&x_wr, v(&p), false, band)
+            else {
+                continue;
+            };
+            if !proj.is_inside && (n(proj.point) - p).norm() > max_dist {
+                continue;
+            }
+            let q = n(proj.point);
+            let d = (q - p).norm();
+            if d < 1e-15 {
+                f(p, 0.0, -self.ring.face_normal_W());
+                continue;
+            }
+            if proj.is_inside {
+                f(p, d, (q - p) / d);
+            } else {
+                f(p, -d, (p - q) / d);
+            }
+        }
+    }
+
+    /// Penetration of tip `k`'s ball into the segment: (delta, n_out on the segment, point on
+    /// the segment surface), if within `max_dist`.
+    fn tip_probe(
+        &self,
+        plant: &Plant,
+        X_WT: &Iso,
+        k: usize,
+        max_dist: Real,
+    ) -> Option<(Real, V3, V3)> {
+        let tip = &self.tips[k];
+        let c = n(plant.world.bodies[tip.body].translation());
+        let seg_shape = plant.world.colliders[self.segment_collider]
+            .shared_shape()
+            .clone();
+        let x_wt: Pose = (*X_WT).into();
+        let r = self.cyl.tip_radius_m;
+        let proj =
+            seg_shape.project_point_with_max_dist(&x_wt, v(&c), false, max_dist.max(0.1) + r)?;
+        let q = n(proj.point);
+        if !proj.is_inside && (q - c).norm() > max_dist + r {
+            return None;
+        }
+        let d = (q - c).norm().max(1e-15);
+        // n_out: pushes the segment away from the tip
+        let (delta, n_out) = if proj.is_inside {
+            (r + d, (c - q) / d)
+        } else {
+            (r - d, (q - c) / d)
+        };
+        Some((delta, n_out, q))
+    }
+
+    /// Computes the analytic contact forces (paper eq. 2-6) from the current state, applies
+    /// them to the segment and (reversed) to the tips, and records them. Call after the
+    /// plant's joint torques were applied (which reset the user forces) and before the step.
+    pub fn apply_analytic(&mut self, plant: &mut Plant) {
+        let X_WT = self.segment_pose(plant);
+        let twist = self.segment_twist(plant);
+        let a = self.analytic.clone();
+        let cutoff = if a.law == ContactLaw::Exact {
+            a.exact_cutoff_m
+        } else {
+            0.0
+        };
+        // ring: the face's stiffness and damping are shared by its sample points
+        let np = self.face_points_T.len() as Real;
+        let per_point = ContactParams {
+            ke_n_m: a.ring.ke_n_m / np,
+            de_n_s_m: a.ring.de_n_s_m / np,
+            ..a.ring
+        };
+        let mut ring = Accum::default();
+        self.ring_probe(&X_WT, cutoff, |p, delta, n_out| {
+            let vp = self.segment_velocity_at(&twist, &p);
+            let delta_dot = -vp.dot(&n_out);
+            let fnorm = normal_force(a.law, &per_point, delta, delta_dot);
+            let mut f = n_out * fnorm;
+            f += friction(a.friction, fnorm, &vp, &n_out);
+            ring.add(p, f, delta);
+        });
+        self.sources[0] = ring.finish();
+        for (s, &k) in self.acting.clone().iter().enumerate() {
+            let mut acc = Accum::default();
+            if let Some((delta, n_out, q)) = self.tip_probe(plant, &X_WT, k, cutoff) {
+                let vt = n(plant.world.bodies[self.tips[k].body].linvel());
+                let vrel = self.segment_velocity_at(&twist, &q) - vt;
+                let fnorm = normal_force(a.law, &a.tips, delta, -vrel.dot(&n_out));
+                let f = n_out * fnorm + friction(a.friction, fnorm, &vrel, &n_out);
+                acc.add(q, f, delta);
+                let tb = self.tips[k].body;
+                plant.world.bodies[tb].reset_forces(false);
+                plant.world.bodies[tb].add_force(v(&-f), false);
+            }
+            self.sources[1 + s] = acc.finish();
+        }
+        let seg = &mut plant.world.bodies[self.segment_body];
+        for s in &self.sources {
+            if s.force_W != V3::zeros() {
+                seg.add_force_at_point(v(&s.force_W), v(&s.point_W), false);
+            }
+        }
+    }
+
+    /// Engine mode: reads the contact forces the solver applied during the last step, and
+    /// the penetrations by the same parry probes as the analytic mode.
+    pub fn read_engine_contacts(&mut self, plant: &Plant) {
+        let dt = plant.world.params.dt;
+        let mut acc: Vec<Accum> = vec![Accum::default(); self.sources.len()];
+        for pair in plant
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.segment_collider)
+        {
+            let (other, seg_is_1) = if pair.collider1 == self.segment_collider {
+                (pair.collider2, true)
+            } else {
+                (pair.collider1, false)
+            };
+            let Some(src) = self.source_of(other) else {
+                continue;
+            };
+            for m in pair.solver_manifolds() {
+                if !m
+                    .data
+                    .solver_flags
+                    .contains(SolverFlags::COMPUTE_RIGID_IMPULSES)
+                {
+                    continue;
+                }
+                // the normal points from collider 1 to collider 2; body 2 receives +n·impulse
+                let nrm = n(m.data.normal) * if seg_is_1 { -1.0 } else { 1.0 };
+                for sc in &m.data.solver_contacts {
+                    let id = (sc.contact_id[0] & 0x7fff_ffff) as usize;
+                    let imp = m.points.get(id).map(|p| p.data.impulse).unwrap_or(0.0);
+                    if imp == 0.0 {
+                        continue;
+                    }
+                    let (p1, p2) = m.data.solver_contact_world_points(sc, &plant.world.bodies);
+                    let p = (n(p1) + n(p2)) / 2.0;
+                    acc[src].add(p, nrm * (imp / dt), 0.0);
+                }
+            }
+        }
+        // penetrations, measured as in the analytic mode
+        let X_WT = self.segment_pose(plant);
+        let mut pen = 0.0_f64;
+        let mut deepest = None;
+        self.ring_probe(&X_WT, 0.0, |p, d, _| {
+            if d > pen {
+                pen = d;
+                deepest = Some(p);
+            }
+        });
+        acc[0].depth = pen;
+        if let Some(p) = deepest {
+            acc[0].deepest = p;
+        }
+        for (s, &k) in self.acting.iter().enumerate() {
+            if let Some((d, _, q)) = self.tip_probe(plant, &X_WT, k, 0.0) {
+                acc[1 + s].depth = acc[1 + s].depth.max(d);
+                acc[1 + s].deepest = q;
+            }
+        }
+        for (s, a) in acc.into_iter().enumerate() {
+            self.sources[s] = a.finish();
+        }
+    }
+
+    fn source_of(&self, c: ColliderHandle) -> Option<usize> {
+        if c == self.ring_collider {
+            return Some(0);
+        }
+        self.acting
+            .iter()
+            .position(|&k| self.tips[k].collider == c)
+            .map(|s| 1 + s)
+    }
+
+    /// The cylinders' own forces (from the motor impulses of the last step).
+    pub fn read_cylinders(&mut self, plant: &Plant) {
+        let sub_dt =
+            plant.world.params.dt / plant.world.params.num_solver_iterations.max(1) as Real;
+        for k in &self.acting {
+            let tip = &mut self.tips[*k];
+            if let Some(j) = tip.joint {
+                let jd = plant.world.impulse_joints.get(j).unwrap();
+                tip.cylinder_force_n = -jd.data.motors[JointAxis::LinX as usize].impulse / sub_dt;
+            }
+        }
+    }
+
+    /// Sum of the contact wrench on the segment about the point `p` (W): (force, torque).
+    pub fn wrench_about(&self, p: &V3) -> (V3, V3) {
+        let mut f = V3::zeros();
+        let mut t = V3::zeros();
+        for s in &self.sources {
+            f += s.force_W;
+            t += (s.point_W - p).cross(&s.force_W);
+        }
+        (f, t)
+    }
+
+    /// Tip position (ball centre, W) of tip `k`.
+    pub fn tip_position(&self, plant: &Plant, k: usize) -> V3 {
+        n(plant.world.bodies[self.tips[k].body].translation())
+    }
+}
+
+/// Regularized Coulomb friction on the segment opposing the tangential slip `v_rel`.
+fn friction(mu: Real, fnorm: Real, v_rel: &V3, n_out: &V3) -> V3 {
+    if mu <= 0.0 || fnorm <= 0.0 {
+        return V3::zeros();
+    }
+    let vt = v_rel - n_out * v_rel.dot(n_out);
+    let s = vt.norm();
+    if s < 1e-12 {
+        return V3::zeros();
+    }
+    // tanh regularization over 1 mm/s
+    -vt / s * mu * fnorm * (s / 1e-3).tanh()
+}
+
+/// Force-weighted accumulation of a source's contact points.
+#[derive(Debug, Clone, Default)]
+struct Accum {
+    f: V3,
+    moment_point: V3,
+    weight: Real,
+    depth: Real,
+    deepest: V3,
+    have_deepest: bool,
+}
+
+impl Accum {
+    fn add(&mut self, p: V3, f: V3, delta: Real) {
+        self.f += f;
+        let w = f.norm();
+        self.moment_point += p * w;
+        self.weight += w;
+        if delta > self.depth || !self.have_deepest {
+            if delta > self.depth {
+                self.depth = delta;
+            }
+            self.deepest = p;
+            self.have_deepest = true;
+        }
+    }
+    fn finish(self) -> ContactSource {
+        let point = if self.weight > 0.0 {
+            self.moment_point / self.weight
+        } else {
+            self.deepest
+        };
+        ContactSource {
+            force_W: self.f,
+            point_W: point,
+            penetration_m: self.depth.max(0.0),
+        }
+    }
+}

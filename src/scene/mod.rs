@@ -1,0 +1,283 @@
+//! Parametric geometry of the tunnel scene (paper §2.2-2.3, DESIGN.md §4), from the scenario:
+//! the segment (hollow-cylinder sector, paper Fig. 6) as a compound of convex pieces, the
+//! ring already built (8 fixed segments with joint gaps, misaligned), and the 16 thrust
+//! cylinders with the eq. (7)-(8) test of which tips can act on the segment.
+//!
+//! Angles around the tunnel are measured from the crown, turning about +W.y: the direction
+//! of angle θ is `(sin θ, 0, cos θ)`. In the segment frame T (x radial, y axial, z
+//! tangential, origin at the COG), the cylinder axis is the line `x = -x_c, z = 0` and a
+//! point of the segment at radius r, arc angle θ, axial y is `(r cos θ - x_c, y, r sin θ)`.
+use crate::model::Iso;
+use crate::scenario::{Cylinders, Ring, Segment};
+use crate::Real;
+use nalgebra::{Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
+use parry3d_f64::math::Vector as PVec;
+use parry3d_f64::shape::SharedShape;
+
+/// Direction of angle `theta` (rad) around the tunnel axis.
+pub fn around(theta: Real) -> Vector3<Real> {
+    Vector3::new(theta.sin(), 0.0, theta.cos())
+}
+
+/// Hollow-cylinder sector geometry.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Sector {
+    pub r1: Real,
+    pub r2: Real,
+    /// Span (rad).
+    pub phi: Real,
+    pub w: Real,
+}
+
+impl Sector {
+    pub fn from_segment(s: &Segment) -> Sector {
+        Sector {
+            r1: s.r1_m,
+            r2: s.r2_m,
+            phi: s.phi_deg.to_radians(),
+            w: s.w_m,
+        }
+    }
+
+    /// Distance of the centre of gravity from the cylinder axis:
+    /// `x_c = (2/3)(r2³ - r1³)/(r2² - r1²) · sin(φ/2)/(φ/2)`.
+    pub fn x_c(&self) -> Real {
+        let h = self.phi / 2.0;
+        2.0 / 3.0 * (self.r2.powi(3) - self.r1.powi(3)) / (self.r2.powi(2) - self.r1.powi(2))
+            * h.sin()
+            / h
+    }
+
+    /// Inertia about the COG in T axes (x radial, y axial, z tangential) for a uniform
+    /// sector of mass `m` (closed form; products vanish by symmetry).
+    pub fn inertia(&self, m: Real) -> Matrix3<Real> {
+        let (r1, r2, phi, w) = (self.r1, self.r2, self.phi, self.w);
+        let rho = m / (phi / 2.0 * (r2 * r2 - r1 * r1) * w);
+        let ixx = rho * w * (r2.powi(4) - r1.powi(4)) / 4.0 * (phi / 2.0 + phi.sin() / 2.0);
+        let izz = rho * w * (r2.powi(4) - r1.powi(4)) / 4.0 * (phi / 2.0 - phi.sin() / 2.0);
+        let yy = m * w * w / 12.0;
+        let xc = self.x_c();
+        let sxx = ixx - m * xc * xc;
+        Matrix3::from_diagonal(&Vector3::new(yy + izz, sxx + izz, sxx + yy))
+    }
+
+    /// Point at radius `r`, arc angle `theta` (from the sector's centre line), axial `y`, in T.
+    pub fn point(&self, r: Real, theta: Real, y: Real) -> Vector3<Real> {
+        Vector3::new(r * theta.cos() - self.x_c(), y, r * theta.sin())
+    }
+
+    /// Arc angles of the piece boundaries.
+    pub fn piece_angles(&self, pieces: usize) -> impl Iterator<Item = Real> + '_ {
+        (0..=pieces).map(move |i| -self.phi / 2.0 + self.phi * i as Real / pieces as Real)
+    }
+
+    /// The sector as a compound of `pieces` convex hulls (8 vertices each), in T.
+    pub fn compound(&self, pieces: usize) -> SharedShape {
+        let th: Vec<Real> = self.piece_angles(pieces).collect();
+        let parts = th
+            .windows(2)
+            .map(|a| {
+                let mut pts = Vec::with_capacity(8);
+                for &t in a {
+                    for r in [self.r1, self.r2] {
+                        for y in [-self.w / 2.0, self.w / 2.0] {
+                            let p = self.point(r, t, y);
+                            pts.push(PVec::new(p.x, p.y, p.z));
+                        }
+                    }
+                }
+                let hull = SharedShape::convex_hull(&pts).expect("a sector piece has volume");
+                (parry3d_f64::math::Pose::IDENTITY, hull)
+            })
+            .collect();
+        SharedShape::compound(parts)
+    }
+
+    /// Largest distance between the true outer arc and the piece chords (m): the chord
+    /// error of the compound, `r2 (1 - cos(φ / 2N))`.
+    pub fn chord_error(&self, pieces: usize) -> Real {
+        self.r2 * (1.0 - (self.phi / (2.0 * pieces as Real)).cos())
+    }
+
+    /// Sample points of the face at axial `y` (leading face: `+w/2`), in T: at every piece
+    /// boundary angle, on two radii inset by 10% of the wall from `r1` and `r2`. The inset
+    /// keeps the nearest surface of an environment flush with `r1`/`r2` (the ring) the face
+    /// ahead, not the cylindrical surfaces, for penetrations below it (15 mm by default).
+    pub fn face_points(&self, pieces: usize, y: Real) -> Vec<Vector3<Real>> {
+        let e = 0.1 * (self.r2 - self.r1);
+        self.piece_angles(pieces)
+            .flat_map(|t| [self.point(self.r1 + e, t, y), self.point(self.r2 - e, t, y)])
+            .collect()
+    }
+}
+
+/// Eq. (7)-(8): can a thrust-cylinder tip at `p_T` (tip position in the segment frame T)
+/// act on the segment? It must lie between `r1` and `r2` and inside the span `phi`
+/// (boundaries included); its axial position does not matter.
+pub fn tip_can_act(sector: &Sector, p_T: &Vector3<Real>) -> bool {
+    let (x, z) = (p_T.x + sector.x_c(), p_T.z);
+    let r = x.hypot(z);
+    let theta = z.atan2(x);
+    let eps = 1e-12;
+    r >= sector.r1 - eps && r <= sector.r2 + eps && theta.abs() <= sector.phi / 2.0 + eps
+}
+
+/// One fixed segment of the ring, in the ring frame R (face at y_R = 0).
+#[derive(Debug, Clone)]
+pub struct RingPiece {
+    /// Angle of its centre line around the tunnel (rad).
+    pub angle: Real,
+    /// Pose of the piece's own sector frame in R.
+    pub X_RP: Iso,
+    pub shape: SharedShape,
+}
+
+/// The ring already built.
+#[derive(Debug, Clone)]
+pub struct RingGeometry {
+    /// Pose of the ring frame in W (face plane `y_R = 0`, ring in `y_R > 0`).
+    pub X_WR: Iso,
+    pub pieces: Vec<RingPiece>,
+    pub sector: Sector,
+}
+
+impl RingGeometry {
+    /// Unit normal of the ring face in W, pointing into the ring (towards +y).
+    pub fn face_normal_W(&self) -> Vector3<Real> {
+        self.X_WR.rotation * Vector3::y()
+    }
+}
+
+/// Pose of a sector frame (T-like axes) whose centre line is at angle `angle` around the
+/// tunnel, COG at axial `y`: x radial, y axial, z = x × y.
+pub fn sector_pose(sector: &Sector, angle: Real, y: Real) -> Iso {
+    let x = around(angle);
+    let yv = Vector3::y();
+    let z = x.cross(&yv);
+    let rot = nalgebra::Rotation3::from_matrix_unchecked(Matrix3::from_columns(&[x, yv, z]));
+    Iso::from_parts(
+        Translation3::from(x * sector.x_c() + yv * y),
+        UnitQuaternion::from_rotation_matrix(&rot),
+    )
+}
+
+/// Builds the ring for a segment whose start pose is `X_WT0` (sector `seg`, slot angle `q0`).
+///
+/// `face_y_m` is the axial position of the ring face where the segment's leading face first
+/// meets it: the misalignment rotations (about C.x, then C.z, through the slot's centre on
+/// the face) are applied first, then the ring is shifted along W.y so that the first of the
+/// leading-face corners to touch has exactly `face_y_m - y_lead` to travel, `y_lead` being
+/// the leading face's start position.
+pub fn ring(ring: &Ring, seg: &Sector, pieces: usize, q0: Real, X_WT0: &Iso) -> RingGeometry {
+    let sector = Sector {
+        r1: seg.r1,
+        r2: seg.r2,
+        phi: 0.0,
+        w: ring.width_m,
+    };
+    let n = ring.segments.max(1);
+    let pitch = std::f64::consts::TAU / n as Real;
+    let r_mean = (seg.r1 + seg.r2) / 2.0;
+    let gap = ring.joint_gap_m / r_mean;
+    let sector = Sector {
+        phi: pitch - gap,
+        ..sector
+    };
+    let pieces_list = (0..n)
+        .map(|k| {
+            let angle = q0 + pitch * k as Real;
+            RingPiece {
+                angle,
+                X_RP: sector_pose(&sector, angle, ring.width_m / 2.0),
+                shape: sector.compound(pieces),
+            }
+        })
+        .collect();
+    // misalignment about the slot's C axes through the slot centre on the face
+    let cx = around(q0);
+    let cy = Vector3::y();
+    let cz = cx.cross(&cy);
+    let rot = UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(cx), ring.rot_x_rad)
+        * UnitQuaternion::from_axis_angle(&nalgebra::Unit::new_normalize(cz), ring.rot_z_rad);
+    let p0 = cx * r_mean;
+    let x0 = Iso::from_parts(Translation3::from(p0), rot)
+        * Iso::from_parts(
+            Translation3::from(-p0 + cx * ring.radial_offset_m),
+            UnitQuaternion::identity(),
+        );
+    // shift along W.y: first contact after `face_y - y_lead` of travel
+    let n_w = x0.rotation * Vector3::y();
+    let corners: Vec<Vector3<Real>> = [seg.r1, seg.r2]
+        .iter()
+        .flat_map(|&r| {
+            [-seg.phi / 2.0, seg.phi / 2.0].map(|t| {
+                X_WT0
+                    .transform_point(&Point3::from(seg.point(r, t, seg.w / 2.0)))
+                    .coords
+            })
+        })
+        .collect();
+    let y_lead = corners
+        .iter()
+        .map(|c| c.y)
+        .fold(Real::NEG_INFINITY, Real::max);
+    let p_face = x0.translation.vector;
+    let travel = corners
+        .iter()
+        .map(|c| n_w.dot(&(p_face - c)) / n_w.y)
+        .fold(Real::INFINITY, Real::min);
+    let shift = (ring.face_y_m - y_lead) - travel;
+    let X_WR = Iso::from_parts(
+        Translation3::new(0.0, shift, 0.0),
+        UnitQuaternion::identity(),
+    ) * x0;
+    RingGeometry {
+        X_WR,
+        pieces: pieces_list,
+        sector,
+    }
+}
+
+/// One thrust cylinder.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cylinder {
+    pub index: usize,
+    /// Angle around the tunnel (rad).
+    pub angle: Real,
+    /// Tip (ball centre) position at stroke 0, in W.
+    pub p0_W: Vector3<Real>,
+    /// Whether eq. (7)-(8) let it act on the segment at the start pose.
+    pub acts: bool,
+}
+
+/// The thrust cylinders for a segment at `X_WT0` whose rear face is at `y_rear`.
+pub fn cylinders(
+    c: &Cylinders,
+    seg: &Segment,
+    sector: &Sector,
+    X_WT0: &Iso,
+    y_rear: Real,
+) -> Vec<Cylinder> {
+    let radius = c.radius(seg);
+    let spacing = c.spacing_deg().to_radians();
+    (0..c.count)
+        .map(|k| {
+            let angle = c.angle0_deg.to_radians() + spacing * k as Real;
+            let mut p = around(angle) * radius;
+            p.y = y_rear - c.start_gap_m - c.tip_radius_m;
+            let p_T = X_WT0.inverse_transform_point(&Point3::from(p)).coords;
+            Cylinder {
+                index: k,
+                angle,
+                p0_W: p,
+                acts: tip_can_act(sector, &p_T),
+            }
+        })
+        .collect()
+}
+
+/// Commanded stroke of a cylinder at time `t` (m): advance at `speed` from `start_s` until the
+/// stroke is used, then hold.
+pub fn stroke_command(c: &Cylinders, t: Real) -> Real {
+    (c.speed_m_s * (t - c.start_s)).clamp(0.0, c.stroke_m)
+}
