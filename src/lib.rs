@@ -6,12 +6,16 @@
 #![allow(non_snake_case)] // frame letters carry meaning: X_WT, p_WT_W, J_WT_W
 
 pub mod cli;
+pub mod control;
 pub mod dynamics;
 pub mod model;
 pub mod plant;
+pub mod report;
 pub mod scenario;
 pub mod scene;
+pub mod sensor;
 pub mod sim;
+pub mod trace;
 
 /// The one scalar type of the project.
 pub type Real = f64;

@@ -1,6 +1,7 @@
 //! Command-line interface: one small module a command, each `pub fn run(args) -> Result<()>`;
 //! only `main` turns errors into exit codes (0 ok, 1 a run failed or diverged, 2 bad input).
 pub mod model;
+pub mod run;
 
 use clap::{Parser, Subcommand};
 
@@ -25,11 +26,16 @@ pub enum Command {
     /// Inspect or validate a robot URDF (the controller's model of it).
     #[command(subcommand)]
     Model(model::ModelCmd),
+    /// Run one placement: writes DIR/trace.csv and DIR/summary.json.
+    ///
+    /// Example: erector run scenarios/paper.toml --contact analytic --set ring.rot_x_rad=0.08
+    Run(run::RunArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Model(c) => model::run(c),
+        Command::Run(a) => run::run(a),
     }
 }
 

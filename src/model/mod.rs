@@ -553,3 +553,15 @@ pub fn parse_urdf(text: &str) -> Result<urdf_rs::Robot, ModelError> {
 fn one_line(s: &str) -> String {
     s.split_whitespace().collect::<Vec<_>>().join(" ")
 }
+
+impl Frame {
+    /// Index in the description's links of the link this frame is.
+    pub fn body_link(&self, model: &RobotModel) -> usize {
+        model
+            .description
+            .links
+            .iter()
+            .position(|l| l.name == self.name)
+            .expect("frames are links")
+    }
+}

@@ -138,20 +138,47 @@ impl Environment {
         let X_WT0: Iso = (*w.bodies[segment_body].position()).into();
         // the ring: one fixed body, one compound collider of all its pieces
         let ring = scene::ring(&sc.ring, &sector, pieces, sc.robot.q0_rad, &X_WT0);
-        let ring_body = w
-            .bodies
-            .insert(RigidBodyBuilder::fixed().pose(ring.X_WR.into()));
+        // engine mode: the paper's mass-spring-damper environment, a ring body on an axial
+        // spring-damper mount (force-based motor towards the built pose); else fixed
+        let mounted = !analytic_mode && sc.ring.mount_stiffness_n_m > 0.0;
+        let ring_body = if mounted {
+            let m = sc.ring.mount_mass_kg;
+            let body = w.bodies.insert(
+                RigidBodyBuilder::dynamic()
+                    .pose(ring.X_WR.into())
+                    .gravity_scale(0.0)
+                    .can_sleep(false)
+                    .additional_mass_properties(MassProperties::new(
+                        Vector::ZERO,
+                        m,
+                        Vector::splat(m),
+                    )),
+            );
+            let base = w
+                .bodies
+                .insert(RigidBodyBuilder::fixed().pose(ring.X_WR.into()));
+            let joint = PrismaticJointBuilder::new(Vector::Y)
+                .motor_model(MotorModel::ForceBased)
+                .set_motor(
+                    0.0,
+                    0.0,
+                    sc.ring.mount_stiffness_n_m,
+                    sc.ring.mount_damping_n_s_m,
+                )
+                .contacts_enabled(false);
+            w.impulse_joints.insert(base, body, joint, true);
+            body
+        } else {
+            w.bodies
+                .insert(RigidBodyBuilder::fixed().pose(ring.X_WR.into()))
+        };
         let mut parts = Vec::new();
         for p in &ring.pieces {
-            if let Some(c) = p.shape.as_compound() {
-                for (x, s) in c.shapes() {
-                    let xp: Iso = (*x).into();
-                    parts.push((Pose::from(p.X_RP * xp), s.clone()));
-                }
-            }
+            parts.push((Pose::from(p.X_RP), p.shape.clone()));
         }
         let ring_shape = SharedShape::compound(parts);
         let ring_col = ColliderBuilder::new(ring_shape.clone())
+            .density(0.0)
             .friction(sc.analytic.friction)
             .collision_groups(InteractionGroups::new(
                 groups::RING,
@@ -269,11 +296,16 @@ impl Environment {
         twist.0 + twist.1.cross(&(p - twist.2))
     }
 
-    /// Advances the cylinders' motor targets to time `t` (relief valve: the target never
-    /// leads the tip by more than `force_limit / stiffness`).
+    /// Sets the cylinders' motor targets for the step from `t` to `t + dt`: the schedule's
+    /// stroke at `t + dt` (the motor spring acts at the end of the step), except that the
+    /// relief valve stops the flow, so the target never leads the tip by more than one
+    /// step's advance plus `force_limit / stiffness`.
     pub fn command_cylinders(&mut self, plant: &mut Plant, t: Real) {
-        let sched = scene::stroke_command(&self.cyl, t);
-        let lead = self.cyl.force_limit_n / self.cyl.stiffness_n_m;
+        let dt = plant.world.params.dt;
+        let sched = scene::stroke_command(&self.cyl, t + dt);
+        let moving = t + dt > self.cyl.start_s && sched < self.cyl.stroke_m;
+        let v_cmd = if moving { self.cyl.speed_m_s } else { 0.0 };
+        let lead = self.cyl.force_limit_n / self.cyl.stiffness_n_m + v_cmd * dt;
         for k in &self.acting {
             let tip = &mut self.tips[*k];
             let y = plant.world.bodies[tip.body].translation().y;
@@ -285,8 +317,7 @@ impl Environment {
                 joint.data.set_motor(
                     JointAxis::LinX,
                     cmd,
-                    self.cyl.speed_m_s
-                        * (sched < self.cyl.stroke_m && t >= self.cyl.start_s) as u8 as Real,
+                    v_cmd,
                     self.cyl.stiffness_n_m,
                     self.cyl.damping_n_s_m,
                 );
@@ -297,8 +328,14 @@ impl Environment {
     /// Penetration, outward normal (direction that pushes the segment out) and point of each
     /// leading-face sample point against the ring, for points inside or within `max_dist` of
     /// it. `f(point_W, delta, n_out_W)`; `delta > 0` inside the ring.
-    fn ring_probe(&self, X_WT: &Iso, max_dist: Real, mut f: impl FnMut(V3, Real, V3)) {
-        let x_wr: Pose = self.ring.X_WR.into();
+    fn ring_probe(
+        &self,
+        plant: &Plant,
+        X_WT: &Iso,
+        max_dist: Real,
+        mut f: impl FnMut(V3, Real, V3),
+    ) {
+        let x_wr: Pose = *plant.world.bodies[self.ring_body].position();
         // parry's max-distance pruning also drops inside points deeper than it: search a
         // band much deeper than any contact (0.1 m), then filter outside points
         let band = max_dist.max(0.1);
@@ -316,7 +353,7 @@ impl Environment {
             let q = n(proj.point);
             let d = (q - p).norm();
             if d < 1e-15 {
-                f(p, 0.0, -self.ring.face_normal_W());
+                f(p, 0.0, -n(x_wr.rotation * Vector::Y));
                 continue;
             }
             if proj.is_inside {
@@ -371,22 +408,29 @@ impl Environment {
         } else {
             0.0
         };
-        // ring: the face's stiffness and damping are shared by its sample points
-        let np = self.face_points_T.len() as Real;
-        let per_point = ContactParams {
-            ke_n_m: a.ring.ke_n_m / np,
-            de_n_s_m: a.ring.de_n_s_m / np,
-            ..a.ring
-        };
-        let mut ring = Accum::default();
-        self.ring_probe(&X_WT, cutoff, |p, delta, n_out| {
-            let vp = self.segment_velocity_at(&twist, &p);
-            let delta_dot = -vp.dot(&n_out);
-            let fnorm = normal_force(a.law, &per_point, delta, delta_dot);
-            let mut f = n_out * fnorm;
-            f += friction(a.friction, fnorm, &vp, &n_out);
-            ring.add(p, f, delta);
+        // ring, eq. (3) on the deepest penetration, applied at the centre of pressure
+        // (penetration-weighted mean of the penetrating points); normal of the deepest point
+        let mut deepest: Option<(V3, Real, V3)> = None;
+        let mut cop = V3::zeros();
+        let mut wsum = 0.0;
+        let x_wt = X_WT;
+        self.ring_probe(plant, &x_wt, cutoff, |p, delta, n_out| {
+            if deepest.is_none_or(|(_, d, _)| delta > d) {
+                deepest = Some((p, delta, n_out));
+            }
+            if delta > 0.0 {
+                cop += p * delta;
+                wsum += delta;
+            }
         });
+        let mut ring = Accum::default();
+        if let Some((p_deep, delta, n_out)) = deepest {
+            let p = if wsum > 0.0 { cop / wsum } else { p_deep };
+            let vp = self.segment_velocity_at(&twist, &p_deep);
+            let fnorm = normal_force(a.law, &a.ring, delta, -vp.dot(&n_out));
+            let f = n_out * fnorm + friction(a.friction, fnorm, &vp, &n_out);
+            ring.add(p, f, delta);
+        }
         self.sources[0] = ring.finish();
         for (s, &k) in self.acting.clone().iter().enumerate() {
             let mut acc = Accum::default();
@@ -454,7 +498,7 @@ impl Environment {
         let X_WT = self.segment_pose(plant);
         let mut pen = 0.0_f64;
         let mut deepest = None;
-        self.ring_probe(&X_WT, 0.0, |p, d, _| {
+        self.ring_probe(plant, &X_WT, 0.0, |p, d, _| {
             if d > pen {
                 pen = d;
                 deepest = Some(p);
@@ -507,6 +551,11 @@ impl Environment {
             t += (s.point_W - p).cross(&s.force_W);
         }
         (f, t)
+    }
+
+    /// Current pose of the ring frame (it moves on its mount in engine mode).
+    pub fn ring_pose(&self, plant: &Plant) -> Iso {
+        (*plant.world.bodies[self.ring_body].position()).into()
     }
 
     /// Tip position (ball centre, W) of tip `k`.

@@ -1,25 +1,183 @@
-//! Loading scenarios: TOML with `deny_unknown_fields`, `--set` overrides, validation.
+//! Loading scenarios: TOML with `deny_unknown_fields`, `--set key.path=value` overrides
+//! (the path must exist in the scenario with its defaults filled in), validation.
 use super::Scenario;
 use std::path::{Path, PathBuf};
 
+/// A bad scenario: one line naming the file and the key.
 #[derive(Debug, Clone, thiserror::Error)]
-#[error("{file}: {message}")]
+#[error("{}: {message}", file.display())]
 pub struct ScenarioError {
     pub file: PathBuf,
     pub message: String,
 }
 
-pub fn parse_scenario(text: &str, file: &Path) -> Result<Scenario, ScenarioError> {
-    toml::from_str(text).map_err(|e| ScenarioError {
+fn err(file: &Path, message: impl Into<String>) -> ScenarioError {
+    ScenarioError {
         file: file.into(),
-        message: e.message().to_string(),
-    })
+        message: message.into(),
+    }
 }
 
-pub fn load_scenario(path: &Path) -> Result<Scenario, ScenarioError> {
-    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
-        file: path.into(),
-        message: format!("cannot read the file: {e}"),
-    })?;
-    parse_scenario(&text, path)
+/// 1-based line and column of a byte offset.
+fn line_col(text: &str, offset: usize) -> (usize, usize) {
+    let before = &text[..offset.min(text.len())];
+    let line = before.matches('\n').count() + 1;
+    let col = before.len() - before.rfind('\n').map(|i| i + 1).unwrap_or(0) + 1;
+    (line, col)
+}
+
+fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> ScenarioError {
+    let msg = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    match e.span() {
+        Some(s) => {
+            let (l, c) = line_col(text, s.start);
+            err(file, format!("line {l}, column {c}: {msg}"))
+        }
+        None => err(file, msg),
+    }
+}
+
+/// Parses scenario text (no overrides).
+pub fn parse_scenario(text: &str, file: &Path) -> Result<Scenario, ScenarioError> {
+    let sc: Scenario = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
+    validate(&sc, file)?;
+    Ok(sc)
+}
+
+/// Reads a scenario file and applies `key.path=value` overrides.
+pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioError> {
+    let text = std::fs::read_to_string(path)
+        .map_err(|e| err(path, format!("cannot read the file: {e}")))?;
+    let sc: Scenario = toml::from_str(&text).map_err(|e| toml_error(&text, path, &e))?;
+    if sets.is_empty() {
+        validate(&sc, path)?;
+        return Ok(sc);
+    }
+    apply_sets(&sc, sets, path)
+}
+
+/// Applies overrides to a scenario.
+pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenario, ScenarioError> {
+    let mut table = toml::Table::try_from(sc).map_err(|e| err(file, e.to_string()))?;
+    for s in sets {
+        let (key, value) = s
+            .split_once('=')
+            .ok_or_else(|| err(file, format!("--set {s}: expected key.path=value")))?;
+        let key = key.trim();
+        let value = parse_value(value.trim());
+        let parts: Vec<&str> = key.split('.').collect();
+        let mut t = &mut table;
+        for (i, p) in parts.iter().enumerate() {
+            if i + 1 == parts.len() {
+                match t.get_mut(*p) {
+                    Some(slot) => *slot = value.clone(),
+                    None if option_key(key) => {
+                        t.insert(p.to_string(), value.clone());
+                    }
+                    None => {
+                        return Err(err(
+                            file,
+                            format!("--set {key}: no such key in the scenario"),
+                        ))
+                    }
+                }
+            } else {
+                t = match t.get_mut(*p) {
+                    Some(toml::Value::Table(inner)) => inner,
+                    _ => {
+                        return Err(err(
+                            file,
+                            format!("--set {key}: no such key in the scenario"),
+                        ))
+                    }
+                };
+            }
+        }
+    }
+    let text = toml::to_string(&table).map_err(|e| err(file, e.to_string()))?;
+    let out: Scenario =
+        toml::from_str(&text).map_err(|e| err(file, format!("--set: {}", e.message())))?;
+    validate(&out, file)?;
+    Ok(out)
+}
+
+/// Keys whose default is "absent" (optional values), settable although not serialized.
+fn option_key(key: &str) -> bool {
+    matches!(key, "cylinders.radius_m" | "cylinders.spacing_deg")
+}
+
+fn parse_value(s: &str) -> toml::Value {
+    // a TOML value if it parses as one (numbers, booleans, quoted strings, arrays), else a
+    // bare string: `--set contact=analytic`
+    let doc = format!("v = {s}");
+    match doc.parse::<toml::Table>() {
+        Ok(mut t) => t.remove("v").unwrap(),
+        Err(_) => toml::Value::String(s.to_string()),
+    }
+}
+
+/// Checks values that must be positive, ordered or finite.
+pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
+    let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
+    let positive: [(&str, f64); 16] = [
+        ("sim.dt_s", sc.sim.dt_s),
+        ("sim.t_end_s", sc.sim.t_end_s),
+        ("sim.max_joint_speed", sc.sim.max_joint_speed),
+        (
+            "sim.contact_natural_frequency_hz",
+            sc.sim.contact_natural_frequency_hz,
+        ),
+        ("segment.r1_m", sc.segment.r1_m),
+        ("segment.w_m", sc.segment.w_m),
+        ("segment.mass_kg", sc.segment.mass_kg),
+        ("ring.width_m", sc.ring.width_m),
+        ("cylinders.tip_radius_m", sc.cylinders.tip_radius_m),
+        ("cylinders.tip_mass_kg", sc.cylinders.tip_mass_kg),
+        ("cylinders.force_limit_n", sc.cylinders.force_limit_n),
+        ("cylinders.stiffness_n_m", sc.cylinders.stiffness_n_m),
+        ("cylinders.stroke_m", sc.cylinders.stroke_m),
+        ("controller.rate_hz", sc.controller.rate_hz),
+        ("analytic.ring.ke_n_m", sc.analytic.ring.ke_n_m),
+        ("analytic.tips.ke_n_m", sc.analytic.tips.ke_n_m),
+    ];
+    for (k, v) in positive {
+        if !(v.is_finite() && v > 0.0) {
+            return e(k, v, "finite and > 0");
+        }
+    }
+    if !(sc.segment.r2_m.is_finite() && sc.segment.r2_m > sc.segment.r1_m) {
+        return e(
+            "segment.r2_m",
+            sc.segment.r2_m,
+            &format!("> segment.r1_m ({})", sc.segment.r1_m),
+        );
+    }
+    if !(sc.segment.phi_deg > 0.0 && sc.segment.phi_deg < 360.0) {
+        return e("segment.phi_deg", sc.segment.phi_deg, "in (0, 360)");
+    }
+    if sc.segment.pieces == 0 {
+        return Err(err(file, "segment.pieces = 0: must be >= 1"));
+    }
+    let ratio = 1.0 / (sc.controller.rate_hz * sc.sim.dt_s);
+    if ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6 {
+        return Err(err(
+            file,
+            format!(
+                "controller.rate_hz = {}: the controller period must be a whole multiple of sim.dt_s = {}",
+                sc.controller.rate_hz, sc.sim.dt_s
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// A stable hash of the scenario (FNV-1a 64 over its canonical TOML).
+pub fn scenario_hash(sc: &Scenario) -> String {
+    let text = toml::to_string(sc).unwrap_or_default();
+    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
+    for b in text.bytes() {
+        h ^= b as u64;
+        h = h.wrapping_mul(0x0000_0100_0000_01b3);
+    }
+    format!("{h:016x}")
 }

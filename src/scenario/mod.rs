@@ -5,7 +5,7 @@
 //! DESIGN.md §2: W tunnel frame, C constraint frame (x radial, y thrust, z = x × y).
 mod load;
 
-pub use load::{load_scenario, parse_scenario, ScenarioError};
+pub use load::{apply_sets, load_scenario, parse_scenario, scenario_hash, validate, ScenarioError};
 
 use crate::model::perturb::PerturbSpec;
 use crate::Real;
@@ -179,6 +179,15 @@ pub struct Ring {
     pub joint_gap_m: Real,
     /// Ring width along the tunnel (m).
     pub width_m: Real,
+    /// Engine mode: the ring face is the paper's mass-spring-damper environment (§2.2): a
+    /// body of `mount_mass_kg` (the face's effective moving mass) on an axial spring
+    /// `mount_stiffness_n_m` and damper `mount_damping_n_s_m` (the compliance of the built
+    /// lining and its gaskets); the segment-ring contact itself is rapier's.
+    /// `mount_stiffness_n_m = 0`: a rigid, fixed ring (rapier's contact alone, which the
+    /// paper's force gains cannot hold: see results/paper/README.md).
+    pub mount_mass_kg: Real,
+    pub mount_stiffness_n_m: Real,
+    pub mount_damping_n_s_m: Real,
 }
 
 impl Default for Ring {
@@ -191,6 +200,9 @@ impl Default for Ring {
             segments: 8,
             joint_gap_m: 0.005,
             width_m: 1.0,
+            mount_mass_kg: 20.0,
+            mount_stiffness_n_m: 2.0e7,
+            mount_damping_n_s_m: 5.0e4,
         }
     }
 }
@@ -262,8 +274,8 @@ impl Default for Analytic {
             law: ContactLaw::Unilateral,
             ring: ContactParams {
                 alpha_per_m: 1.0e4,
-                ke_n_m: 5.0e7,
-                de_n_s_m: 5.0e5,
+                ke_n_m: 2.0e7,
+                de_n_s_m: 5.0e4,
             },
             tips: ContactParams {
                 alpha_per_m: 1.0e4,
@@ -284,8 +296,9 @@ pub enum ContactLaw {
     Exact,
 }
 
-/// One contact source's law. For the ring, `ke_n_m` and `de_n_s_m` are the whole leading
-/// face's (flush contact); they are shared equally by the face's sample points.
+/// One contact source's law, eq. (3): `x - x_e` is the source's deepest penetration, the
+/// force acts at the penetration-weighted centre of the penetrating points (the centre of
+/// pressure of a flat face on linear springs).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct ContactParams {
@@ -383,6 +396,9 @@ pub struct Selection {
     pub f_ref2_n: Real,
     /// Steepness (1/N) of eq. (17).
     pub alpha_per_n: Real,
+    /// First-order low-pass (Hz) on the trigger force (0 = raw sensor force): keeps S from
+    /// following single-sample force transients (the ring impact), not in the paper.
+    pub filter_hz: Real,
 }
 
 impl Default for Selection {
@@ -391,6 +407,7 @@ impl Default for Selection {
             f_ref1_n: 20.0,
             f_ref2_n: -20.0,
             alpha_per_n: 0.02,
+            filter_hz: 5.0,
         }
     }
 }

@@ -93,6 +93,24 @@ impl Sector {
         SharedShape::compound(parts)
     }
 
+    /// The convex hull of the sector (`pieces` facets along the outer arc): exact on the
+    /// faces `y = ±w/2` within the wall, the inner arc replaced by its chord. Used for the
+    /// ring segments, whose flat face must be one convex face: a compound's internal piece
+    /// faces at the contact face give the solver tangential contact normals at piece
+    /// boundaries (seen: 6 kN tangential spikes on the segment's corner).
+    pub fn hull(&self, pieces: usize) -> SharedShape {
+        let mut pts = Vec::new();
+        for t in self.piece_angles(pieces) {
+            for r in [self.r1, self.r2] {
+                for y in [-self.w / 2.0, self.w / 2.0] {
+                    let p = self.point(r, t, y);
+                    pts.push(PVec::new(p.x, p.y, p.z));
+                }
+            }
+        }
+        SharedShape::convex_hull(&pts).expect("a sector has volume")
+    }
+
     /// Largest distance between the true outer arc and the piece chords (m): the chord
     /// error of the compound, `r2 (1 - cos(φ / 2N))`.
     pub fn chord_error(&self, pieces: usize) -> Real {
@@ -189,7 +207,7 @@ pub fn ring(ring: &Ring, seg: &Sector, pieces: usize, q0: Real, X_WT0: &Iso) -> 
             RingPiece {
                 angle,
                 X_RP: sector_pose(&sector, angle, ring.width_m / 2.0),
-                shape: sector.compound(pieces),
+                shape: sector.hull(pieces),
             }
         })
         .collect();

@@ -1,0 +1,153 @@
+//! Run metrics (DESIGN.md §8), accumulated sample by sample (nothing buffered), and the
+//! summary written to `summary.json`.
+use crate::Real;
+use serde::{Deserialize, Serialize};
+
+/// `summary.json`: DESIGN.md §8 keys, units in the names, plus a few more.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Summary {
+    pub scenario: String,
+    pub scenario_hash: String,
+    pub seed: u64,
+    pub contact: String,
+    pub t_cylinder_contact_s: Option<Real>,
+    pub t_ring_contact_s: Option<Real>,
+    pub force_y_mean_n: Option<Real>,
+    pub force_y_std_n: Option<Real>,
+    pub force_y_final_n: Option<Real>,
+    pub torque_x_peak_nm: Option<Real>,
+    pub face_angle_final_rad: Real,
+    pub face_gap_final_m: Real,
+    pub inplane_error_final_m: Real,
+    pub stable: bool,
+    pub pass: bool,
+    pub steps: usize,
+    pub wall_s: Real,
+    /// Why the run stopped early (divergence), if it did.
+    pub stop_reason: Option<String>,
+    pub t_end_s: Real,
+    /// Extras.
+    pub selection_max_jump: Real,
+    pub torque_x_peak_after_impact_nm: Option<Real>,
+    pub cond_max: Real,
+    pub damped_samples: usize,
+    pub saturated_samples: usize,
+    pub ft_held_samples: usize,
+    /// The controller estimate's in-plane error at the end (its own belief).
+    pub inplane_error_estimate_final_m: Real,
+    pub complete: bool,
+}
+
+/// Streaming accumulator of the §8 metrics.
+#[derive(Debug, Clone, Default)]
+pub struct Metrics {
+    pub t_cyl: Option<Real>,
+    pub t_ring: Option<Real>,
+    fy: Welford,
+    fy_final: Welford,
+    tx_peak: Option<Real>,
+    tx_peak_late: Option<Real>,
+    s_prev: Option<[Real; 6]>,
+    pub s_jump: Real,
+    pub cond_max: Real,
+    pub damped: usize,
+    pub saturated: usize,
+    pub ft_held: usize,
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Welford {
+    n: usize,
+    mean: Real,
+    m2: Real,
+}
+
+impl Welford {
+    fn push(&mut self, x: Real) {
+        self.n += 1;
+        let d = x - self.mean;
+        self.mean += d / self.n as Real;
+        self.m2 += d * (x - self.mean);
+    }
+    fn mean(&self) -> Option<Real> {
+        (self.n > 0).then_some(self.mean)
+    }
+    fn std(&self) -> Option<Real> {
+        (self.n > 1).then(|| (self.m2 / (self.n - 1) as Real).sqrt())
+    }
+}
+
+/// One sample as the metrics need it.
+pub struct Sample<'a> {
+    pub t: Real,
+    pub t_end: Real,
+    /// Truth: largest tip contact force and ring contact force magnitudes (N).
+    pub tip_force_n: Real,
+    pub ring_force_n: Real,
+    /// Sensor force along C.y and torque about C.x (N, N m).
+    pub sensor_fy: Real,
+    pub sensor_tx: Real,
+    pub s: &'a [Real; 6],
+    pub cond: Real,
+    pub damped: bool,
+    pub saturated: bool,
+    pub ft_held: bool,
+}
+
+impl Metrics {
+    pub fn push(&mut self, s: &Sample) {
+        if self.t_cyl.is_none() && s.tip_force_n > 1.0 {
+            self.t_cyl = Some(s.t);
+        }
+        if self.t_ring.is_none() && s.ring_force_n > 1.0 {
+            self.t_ring = Some(s.t);
+        }
+        if let Some(tc) = self.t_cyl {
+            if s.t >= tc + 1.0 && self.t_ring.is_none() {
+                self.fy.push(s.sensor_fy);
+            }
+        }
+        if s.t > s.t_end - 1.0 {
+            self.fy_final.push(s.sensor_fy);
+        }
+        if let Some(tr) = self.t_ring {
+            let a = s.sensor_tx.abs();
+            self.tx_peak = Some(self.tx_peak.map_or(a, |p: Real| p.max(a)));
+            // the quasi-static part: after the impact transient (0.1 s)
+            if s.t >= tr + 0.1 {
+                self.tx_peak_late = Some(self.tx_peak_late.map_or(a, |p: Real| p.max(a)));
+            }
+        }
+        if let Some(p) = self.s_prev {
+            for k in 0..6 {
+                self.s_jump = self.s_jump.max((s.s[k] - p[k]).abs());
+            }
+        }
+        self.s_prev = Some(*s.s);
+        self.cond_max = self.cond_max.max(s.cond);
+        self.damped += s.damped as usize;
+        self.saturated += s.saturated as usize;
+        self.ft_held += s.ft_held as usize;
+    }
+
+    pub fn force_y_mean(&self) -> Option<Real> {
+        self.fy.mean()
+    }
+    pub fn force_y_std(&self) -> Option<Real> {
+        self.fy.std()
+    }
+    pub fn force_y_final(&self) -> Option<Real> {
+        self.fy_final.mean()
+    }
+    pub fn torque_x_peak(&self) -> Option<Real> {
+        self.tx_peak
+    }
+    pub fn torque_x_peak_late(&self) -> Option<Real> {
+        self.tx_peak_late
+    }
+}
+
+/// Pass criteria of DESIGN.md §8 (paper §4's precision).
+pub fn passes(stable: bool, face_angle: Real, face_gap: Real) -> bool {
+    stable && face_angle < 0.005 && face_gap < 0.01
+}
