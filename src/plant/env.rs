@@ -326,8 +326,14 @@ impl Environment {
     }
 
     /// Penetration, outward normal (direction that pushes the segment out) and point of each
-    /// leading-face sample point against the ring, for points inside or within `max_dist` of
-    /// it. `f(point_W, delta, n_out_W)`; `delta > 0` inside the ring.
+    /// leading-face sample point against the ring, for points inside the ring or within
+    /// `max_dist` in front of its face. `f(point_W, delta, n_out_W)`; `delta > 0` inside.
+    ///
+    /// The ring's face is flat (paper §2.2: "the surface of the segment's side is considered
+    /// flat and only the normal force ... is taken into account"): the depth is measured along
+    /// the face normal, and parry decides whether ring material backs the point (a point in a
+    /// joint gap or off the wall feels nothing). Nearest-surface projections gave side-face
+    /// normals at the ring's joint gaps (a 95 N pull, then a 2 kN spike, seen at 10.77 s).
     fn ring_probe(
         &self,
         plant: &Plant,
@@ -336,31 +342,20 @@ impl Environment {
         mut f: impl FnMut(V3, Real, V3),
     ) {
         let x_wr: Pose = *plant.world.bodies[self.ring_body].position();
-        // parry's max-distance pruning also drops inside points deeper than it: search a
-        // band much deeper than any contact (0.1 m), then filter outside points
-        let band = max_dist.max(0.1);
+        let n_r = n(x_wr.rotation * Vector::Y); // into the ring
+        let p_r = n(x_wr.translation);
         for p_T in &self.face_points_T {
             let p = X_WT.transform_point(&Point3::from(*p_T)).coords;
-            let Some(proj) = self
-                .ring_shape
-                .project_point_with_max_dist(&x_wr, v(&p), false, band)
-            else {
-                continue;
-            };
-            if !proj.is_inside && (n(proj.point) - p).norm() > max_dist {
+            let depth = n_r.dot(&(p - p_r));
+            if depth <= -max_dist && !(depth == 0.0 && max_dist == 0.0) {
                 continue;
             }
-            let q = n(proj.point);
-            let d = (q - p).norm();
-            if d < 1e-15 {
-                f(p, 0.0, -n(x_wr.rotation * Vector::Y));
+            // the point's foot just behind the face must be ring material
+            let foot = p + n_r * (1e-6 - depth.min(0.0));
+            if !self.ring_shape.contains_point(&x_wr, v(&foot)) {
                 continue;
             }
-            if proj.is_inside {
-                f(p, d, (q - p) / d);
-            } else {
-                f(p, -d, (p - q) / d);
-            }
+            f(p, depth, -n_r);
         }
     }
 

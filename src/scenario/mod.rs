@@ -74,9 +74,17 @@ pub struct Sim {
     pub t_end_s: Real,
     /// Rapier solver iterations per step.
     pub solver_iterations: usize,
-    /// Rapier `static_contact_softness` natural frequency (Hz) and damping ratio.
+    /// Rapier `static_contact_softness` natural frequency (Hz) and damping ratio: contacts
+    /// with fixed bodies.
     pub contact_natural_frequency_hz: Real,
     pub contact_damping_ratio: Real,
+    /// Rapier `contact_softness`: contacts between moving bodies (segment with the tips and
+    /// the mounted ring face). Its stiffness is the pair's reduced mass times (2πf)².
+    pub dynamic_contact_natural_frequency_hz: Real,
+    pub dynamic_contact_damping_ratio: Real,
+    /// Rapier's allowed penetration before it corrects positions (m); its default, 5 mm,
+    /// is a visible face gap at the precision the paper asks (0.01 m).
+    pub allowed_penetration_m: Real,
     /// Health: stop if any |q̇| exceeds this (rad/s or m/s).
     pub max_joint_speed: Real,
 }
@@ -89,6 +97,9 @@ impl Default for Sim {
             solver_iterations: 4,
             contact_natural_frequency_hz: 60.0,
             contact_damping_ratio: 10.0,
+            dynamic_contact_natural_frequency_hz: 300.0,
+            dynamic_contact_damping_ratio: 1.0,
+            allowed_penetration_m: 0.0005,
             max_joint_speed: 5.0,
         }
     }
@@ -175,6 +186,10 @@ pub struct Ring {
     /// Radial offset of the ring relative to the segment's slot (m, along C.x).
     pub radial_offset_m: Real,
     pub segments: usize,
+    /// Angle of the ring's joints relative to the new segment's slot (deg): built rings are
+    /// staggered, so by default a joint of the ring lies behind the middle of the new
+    /// segment (22.5° = half a segment), not behind its ends.
+    pub stagger_deg: Real,
     /// Gap between neighbouring ring segments (m, at the mean radius).
     pub joint_gap_m: Real,
     /// Ring width along the tunnel (m).
@@ -198,11 +213,12 @@ impl Default for Ring {
             rot_z_rad: 0.0,
             radial_offset_m: 0.0,
             segments: 8,
+            stagger_deg: 22.5,
             joint_gap_m: 0.005,
             width_m: 1.0,
-            mount_mass_kg: 20.0,
-            mount_stiffness_n_m: 2.0e7,
-            mount_damping_n_s_m: 5.0e4,
+            mount_mass_kg: 5.0,
+            mount_stiffness_n_m: 1.0e6,
+            mount_damping_n_s_m: 1.0e4,
         }
     }
 }
@@ -274,8 +290,8 @@ impl Default for Analytic {
             law: ContactLaw::Unilateral,
             ring: ContactParams {
                 alpha_per_m: 1.0e4,
-                ke_n_m: 2.0e7,
-                de_n_s_m: 5.0e4,
+                ke_n_m: 1.0e6,
+                de_n_s_m: 1.0e4,
             },
             tips: ContactParams {
                 alpha_per_m: 1.0e4,
@@ -407,7 +423,7 @@ impl Default for Selection {
             f_ref1_n: 20.0,
             f_ref2_n: -20.0,
             alpha_per_n: 0.02,
-            filter_hz: 5.0,
+            filter_hz: 1.0,
         }
     }
 }

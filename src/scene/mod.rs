@@ -203,7 +203,7 @@ pub fn ring(ring: &Ring, seg: &Sector, pieces: usize, q0: Real, X_WT0: &Iso) -> 
     };
     let pieces_list = (0..n)
         .map(|k| {
-            let angle = q0 + pitch * k as Real;
+            let angle = q0 + ring.stagger_deg.to_radians() + pitch * k as Real;
             RingPiece {
                 angle,
                 X_RP: sector_pose(&sector, angle, ring.width_m / 2.0),

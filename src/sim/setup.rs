@@ -85,6 +85,12 @@ pub fn build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
     };
     let mut plant = Plant::new(&nominal, Some(&robot), &[(0, sc.robot.q0_rad)], sc.sim.dt_s);
     plant.world.params.num_solver_iterations = sc.sim.solver_iterations.max(1);
+    plant.world.params.normalized_allowed_linear_error =
+        sc.sim.allowed_penetration_m / plant.world.params.length_unit;
+    plant.world.params.contact_softness = rapier3d_f64::prelude::SpringCoefficients::new(
+        sc.sim.dynamic_contact_natural_frequency_hz,
+        sc.sim.dynamic_contact_damping_ratio,
+    );
     plant.world.params.static_contact_softness = rapier3d_f64::prelude::SpringCoefficients::new(
         sc.sim.contact_natural_frequency_hz,
         sc.sim.contact_damping_ratio,
