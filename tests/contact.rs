@@ -239,9 +239,16 @@ fn tips_press_segment_on_ring_both_modes_agree() {
         e.0,
         a.0
     );
-    // engine points sit on the compound vertices (r1, r2), analytic samples 15 mm inside: 1 cm
+    // the application point: tangentially (W.x here) and axially within 1 cm; radially the
+    // rigid engine contact is statically indeterminate across the wall (its impulses sit on
+    // the r1/r2 vertices in whatever ratio the solver ends with), so only within the wall
+    let (dx, dy, dz) = (
+        (e.1.x - a.1.x).abs(),
+        (e.1.y - a.1.y).abs(),
+        (e.1.z - a.1.z).abs(),
+    );
     assert!(
-        (e.1 - a.1).norm() < 0.01,
+        dx < 0.01 && dy < 0.01 && dz < 0.15,
         "application point engine {} vs analytic {}",
         e.1,
         a.1
