@@ -141,9 +141,10 @@ pub fn print_summary(s: &crate::report::Summary, out: &Path) {
         opt(s.force_y_final_n, "N")
     );
     println!(
-        "  torque about C.x: peak {} (after the impact transient {})",
+        "  torque about C.x: peak {}, mean while turning flush {} (flush at {})",
         opt(s.torque_x_peak_nm, "N m"),
-        opt(s.torque_x_peak_after_impact_nm, "N m")
+        opt(s.torque_x_align_mean_nm, "N m"),
+        opt(s.t_aligned_s, "s")
     );
     println!(
         "  final face angle {:.5} rad, face gap {:.5} m, in-plane error {:.4} m",

@@ -29,6 +29,12 @@ pub struct Summary {
     /// Extras.
     pub selection_max_jump: Real,
     pub torque_x_peak_after_impact_nm: Option<Real>,
+    /// Mean |torque about C.x| while the segment turns flush: from 0.1 s after ring contact
+    /// until the face angle first drops below 0.005 rad (the quantity of the paper's
+    /// "τx of 800 Nm").
+    pub torque_x_align_mean_nm: Option<Real>,
+    /// When the face angle first dropped below 0.005 rad after ring contact.
+    pub t_aligned_s: Option<Real>,
     pub cond_max: Real,
     pub damped_samples: usize,
     pub saturated_samples: usize,
@@ -47,6 +53,8 @@ pub struct Metrics {
     fy_final: Welford,
     tx_peak: Option<Real>,
     tx_peak_late: Option<Real>,
+    tx_align: Welford,
+    pub t_aligned: Option<Real>,
     s_prev: Option<[Real; 6]>,
     pub s_jump: Real,
     pub cond_max: Real,
@@ -92,6 +100,8 @@ pub struct Sample<'a> {
     pub damped: bool,
     pub saturated: bool,
     pub ft_held: bool,
+    /// Truth: face angle to the ring (rad).
+    pub face_angle: Real,
 }
 
 impl Metrics {
@@ -116,6 +126,12 @@ impl Metrics {
             // the quasi-static part: after the impact transient (0.1 s)
             if s.t >= tr + 0.1 {
                 self.tx_peak_late = Some(self.tx_peak_late.map_or(a, |p: Real| p.max(a)));
+            }
+            if self.t_aligned.is_none() && s.face_angle < 0.005 {
+                self.t_aligned = Some(s.t);
+            }
+            if s.t >= tr + 0.1 && self.t_aligned.is_none() {
+                self.tx_align.push(a);
             }
         }
         if let Some(p) = self.s_prev {
@@ -144,6 +160,9 @@ impl Metrics {
     }
     pub fn torque_x_peak_late(&self) -> Option<Real> {
         self.tx_peak_late
+    }
+    pub fn torque_x_align_mean(&self) -> Option<Real> {
+        self.tx_align.mean()
     }
 }
 

@@ -175,6 +175,7 @@ pub fn run(
                 damped: st.damped,
                 saturated: st.saturated,
                 ft_held: st.ft_held,
+                face_angle: fa,
             });
             if let Some(w) = trace.as_deref_mut() {
                 row.clear();
@@ -286,6 +287,8 @@ pub fn run(
         t_end_s: sc.sim.t_end_s,
         selection_max_jump: metrics.s_jump,
         torque_x_peak_after_impact_nm: metrics.torque_x_peak_late(),
+        torque_x_align_mean_nm: metrics.torque_x_align_mean(),
+        t_aligned_s: metrics.t_aligned,
         cond_max: metrics.cond_max,
         damped_samples: metrics.damped,
         saturated_samples: metrics.saturated,
