@@ -1,0 +1,134 @@
+//! The sensor module's options, and the loop's health checks.
+use erector::scenario::{self, Scenario};
+use erector::sensor::{Encoders, FtSensor};
+use nalgebra::{Rotation3, Vector3};
+use std::process::Command;
+
+#[test]
+fn ft_sensor_rotates_into_s_and_applies_bias_noise_lowpass_dropout() {
+    let r = Rotation3::from_euler_angles(0.0, -std::f64::consts::FRAC_PI_2, 0.0);
+    let f = Vector3::new(0.0, 500.0, 0.0);
+    let t = Vector3::new(0.0, 0.0, 800.0);
+    let mut ideal = FtSensor::new(&scenario::Sensor::default(), 1);
+    let s = ideal.sample(&f, &t, &r, 1e-3);
+    // exact: R_WS^T f
+    assert!((s.force_S - r.inverse() * f).norm() < 1e-12 && s.valid);
+    let mut cfg = scenario::Sensor {
+        bias_force_n: [1.0, 2.0, 3.0],
+        ..Default::default()
+    };
+    let s = FtSensor::new(&cfg, 1).sample(&f, &t, &r, 1e-3);
+    assert!((s.force_S - r.inverse() * f - Vector3::new(1.0, 2.0, 3.0)).norm() < 1e-12);
+    // noise: seeded, reproducible, with the stated standard deviation (5% over 20000 draws)
+    cfg = scenario::Sensor {
+        noise_force_n: 2.0,
+        ..Default::default()
+    };
+    let (mut a, mut b) = (FtSensor::new(&cfg, 7), FtSensor::new(&cfg, 7));
+    let mut sum2 = 0.0;
+    let n = 20000;
+    for _ in 0..n {
+        let (x, y) = (a.sample(&f, &t, &r, 1e-3), b.sample(&f, &t, &r, 1e-3));
+        assert_eq!(x.force_S, y.force_S);
+        sum2 += (x.force_S - r.inverse() * f).norm_squared() / 3.0;
+    }
+    let sigma = (sum2 / n as f64).sqrt();
+    assert!((sigma - 2.0).abs() < 0.1, "sigma {sigma}");
+    // first-order low-pass: a step reaches 1 - e^-1 after one time constant (1 ms steps)
+    cfg = scenario::Sensor {
+        lowpass_hz: 10.0,
+        ..Default::default()
+    };
+    let mut lp = FtSensor::new(&cfg, 1);
+    lp.sample(
+        &Vector3::zeros(),
+        &Vector3::zeros(),
+        &Rotation3::identity(),
+        1e-3,
+    );
+    let tau_steps = (1.0 / (std::f64::consts::TAU * 10.0) / 1e-3).round() as usize; // 16
+    let mut y = 0.0;
+    for _ in 0..tau_steps {
+        y = lp
+            .sample(
+                &Vector3::new(1.0, 0.0, 0.0),
+                &Vector3::zeros(),
+                &Rotation3::identity(),
+                1e-3,
+            )
+            .force_S
+            .x;
+    }
+    assert!(
+        (y - (1.0 - (-1.0f64).exp())).abs() < 0.02,
+        "after one time constant: {y}"
+    );
+    // dropout: NaN and flagged, at the stated rate (±2% over 20000)
+    cfg = scenario::Sensor {
+        dropout_probability: 0.1,
+        ..Default::default()
+    };
+    let mut d = FtSensor::new(&cfg, 3);
+    let lost = (0..n).filter(|_| !d.sample(&f, &t, &r, 1e-3).valid).count();
+    assert!((lost as f64 / n as f64 - 0.1).abs() < 0.02, "{lost}");
+}
+
+#[test]
+fn encoders_quantize_and_keep_q0_exact() {
+    let cfg = scenario::Encoder {
+        quantization: 0.01,
+        ..Default::default()
+    };
+    let mut e = Encoders::new(&cfg, 1);
+    let (mut q, mut qd) = ([0.0; 7], [0.0; 7]);
+    e.sample(&[0.123; 7], &[0.5; 7], &mut q, &mut qd);
+    assert_eq!(q[0], 0.123);
+    for k in 1..7 {
+        assert!((q[k] - 0.12).abs() < 1e-12, "{}", q[k]);
+    }
+}
+
+/// A controller that cannot hold the arm (absurd force gain) stops with a reason, keeps its
+/// trace and writes summary.json with stable = false; the CLI exits 1.
+#[test]
+fn diverging_run_keeps_trace_and_reports_unstable() {
+    let out = std::env::temp_dir().join(format!("erector-diverge-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let st = Command::new(env!("CARGO_BIN_EXE_erector"))
+        .args([
+            "run",
+            "scenarios/paper.toml",
+            "--quiet",
+            "--set",
+            "controller.force.p_f=5",
+            "--set",
+            "sim.t_end_s=7",
+            "--out",
+        ])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        st.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["stable"], false);
+    assert!(
+        s["stop_reason"].as_str().unwrap().contains("t = "),
+        "{}",
+        s["stop_reason"]
+    );
+    let trace = std::fs::read_to_string(out.join("trace.csv")).unwrap();
+    let rows = trace.lines().count();
+    assert!(
+        rows > 4000,
+        "the trace up to the divergence is kept: {rows} rows"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+    let _ = Scenario::default_named("x");
+}
