@@ -5,6 +5,7 @@
 //! [`plant`] (the rapier3d-f64 truth) -> sim loop -> trace -> reports.
 #![allow(non_snake_case)] // frame letters carry meaning: X_WT, p_WT_W, J_WT_W
 
+pub mod batch;
 pub mod cli;
 pub mod control;
 pub mod dynamics;

@@ -1,5 +1,6 @@
 //! Command-line interface: one small module a command, each `pub fn run(args) -> Result<()>`;
 //! only `main` turns errors into exit codes (0 ok, 1 a run failed or diverged, 2 bad input).
+pub mod batch;
 pub mod model;
 pub mod run;
 
@@ -30,12 +31,22 @@ pub enum Command {
     ///
     /// Example: erector run scenarios/paper.toml --contact analytic --set ring.rot_x_rad=0.08
     Run(run::RunArgs),
+    /// Monte Carlo over the controller-model error (paper Fig. 12): DIR/runs.csv, summary.json.
+    ///
+    /// Example: erector montecarlo scenarios/paper.toml --runs 50 --jobs 2 --out results/montecarlo
+    Montecarlo(batch::MonteCarloArgs),
+    /// Merge shard outputs (montecarlo --shard I/K) into one result, identical to the unsharded run.
+    ///
+    /// Example: erector merge out/s0 out/s1 out/s2 --out out/all
+    Merge(batch::MergeArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Model(c) => model::run(c),
         Command::Run(a) => run::run(a),
+        Command::Montecarlo(a) => batch::montecarlo(a),
+        Command::Merge(a) => batch::merge(a),
     }
 }
 

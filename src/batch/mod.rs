@@ -1,0 +1,215 @@
+//! Batches: Monte Carlo over the controller-model error (paper §3.7, Fig. 12), sharding and
+//! merging. Every run's seed derives from the batch seed and the run index only, so the
+//! results do not depend on `--jobs`, on the order runs finish in, or on sharding.
+use crate::report::Summary;
+use crate::scenario::Scenario;
+use crate::sim::{self, run::trace_header};
+use crate::trace::TraceWriter;
+use crate::Real;
+use rayon::prelude::*;
+use std::path::Path;
+
+/// SplitMix64: the seed of run `index` of a batch seeded `seed`.
+pub fn run_seed(seed: u64, index: usize) -> u64 {
+    let mut z = seed.wrapping_add(0x9e37_79b9_7f4a_7c15u64.wrapping_mul(index as u64 + 1));
+    z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
+    z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
+    z ^ (z >> 31)
+}
+
+/// Which runs a shard `i` of `k` owns: `index % k == i`.
+pub fn shard_indices(runs: usize, shard: (usize, usize)) -> Vec<usize> {
+    (0..runs).filter(|r| r % shard.1 == shard.0).collect()
+}
+
+/// One row of `runs.csv`.
+#[derive(Debug, Clone)]
+pub struct RunRow {
+    pub index: usize,
+    pub seed: u64,
+    pub summary: Summary,
+}
+
+/// The metric columns of `runs.csv` (wall time left out: it is not reproducible).
+pub const METRICS: &[&str] = &[
+    "t_cylinder_contact_s",
+    "t_ring_contact_s",
+    "force_y_mean_n",
+    "force_y_std_n",
+    "force_y_final_n",
+    "torque_x_peak_nm",
+    "torque_x_align_mean_nm",
+    "t_aligned_s",
+    "face_angle_final_rad",
+    "face_gap_final_m",
+    "inplane_error_final_m",
+    "inplane_error_estimate_final_m",
+    "selection_max_jump",
+    "cond_max",
+    "steps",
+];
+
+/// The metric values of a summary, in [`METRICS`] order (NaN for a missing one).
+pub fn metric_values(s: &Summary) -> Vec<Real> {
+    let o = |v: Option<Real>| v.unwrap_or(Real::NAN);
+    vec![
+        o(s.t_cylinder_contact_s),
+        o(s.t_ring_contact_s),
+        o(s.force_y_mean_n),
+        o(s.force_y_std_n),
+        o(s.force_y_final_n),
+        o(s.torque_x_peak_nm),
+        o(s.torque_x_align_mean_nm),
+        o(s.t_aligned_s),
+        s.face_angle_final_rad,
+        s.face_gap_final_m,
+        s.inplane_error_final_m,
+        s.inplane_error_estimate_final_m,
+        s.selection_max_jump,
+        s.cond_max,
+        s.steps as Real,
+    ]
+}
+
+/// Runs the given indices of a Monte Carlo batch in parallel; `done` is called once per
+/// finished run (from worker threads). Rows come back in index order.
+pub fn montecarlo(
+    base: &Scenario,
+    urdf: &Path,
+    seed: u64,
+    indices: &[usize],
+    jobs: usize,
+    traces: Option<&Path>,
+    done: &(dyn Fn() + Sync),
+) -> anyhow::Result<Vec<RunRow>> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()?;
+    let mut rows: Vec<RunRow> = pool.install(|| {
+        indices
+            .par_iter()
+            .map(|&index| {
+                let mut sc = base.clone();
+                sc.seed = run_seed(seed, index);
+                let mut b = sim::build(&sc, urdf)?;
+                let mut writer = match traces {
+                    Some(dir) => {
+                        let d = dir.join(format!("run{index:04}"));
+                        std::fs::create_dir_all(&d)?;
+                        Some((
+                            TraceWriter::create(
+                                &d.join("trace.csv.partial"),
+                                &trace_header(b.env.acting.len()),
+                            )?,
+                            d,
+                        ))
+                    }
+                    None => None,
+                };
+                let r = sim::run::run(&mut b, writer.as_mut().map(|(w, _)| w), |_| {})?;
+                if let Some((w, d)) = writer {
+                    w.finish()?;
+                    std::fs::rename(d.join("trace.csv.partial"), d.join("trace.csv"))?;
+                }
+                done();
+                Ok(RunRow {
+                    index,
+                    seed: sc.seed,
+                    summary: r.summary,
+                })
+            })
+            .collect::<anyhow::Result<Vec<_>>>()
+    })?;
+    rows.sort_by_key(|r| r.index);
+    Ok(rows)
+}
+
+/// `runs.csv` text: index, seed, metrics, stable, pass.
+pub fn runs_csv(rows: &[RunRow]) -> String {
+    let mut s = String::from("index,seed");
+    for m in METRICS {
+        s.push(',');
+        s.push_str(m);
+    }
+    s.push_str(",stable,pass\n");
+    for r in rows {
+        s.push_str(&format!("{},{}", r.index, r.seed));
+        for v in metric_values(&r.summary) {
+            s.push_str(&format!(",{v}"));
+        }
+        s.push_str(&format!(",{},{}\n", r.summary.stable, r.summary.pass));
+    }
+    s
+}
+
+/// Parses a `runs.csv` back into (index, seed, metrics, stable, pass) records.
+pub fn parse_runs_csv(text: &str) -> anyhow::Result<Vec<(usize, u64, Vec<Real>, bool, bool)>> {
+    let mut out = Vec::new();
+    let mut lines = text.lines();
+    let header = lines
+        .next()
+        .ok_or_else(|| anyhow::anyhow!("empty runs.csv"))?;
+    let n = header.split(',').count();
+    if n != METRICS.len() + 4 {
+        anyhow::bail!("runs.csv has {n} columns, expected {}", METRICS.len() + 4);
+    }
+    for (k, l) in lines.enumerate() {
+        let f: Vec<&str> = l.split(',').collect();
+        if f.len() != n {
+            anyhow::bail!("runs.csv line {}: {} fields, expected {n}", k + 2, f.len());
+        }
+        let num = |s: &str| {
+            s.parse::<Real>()
+                .map_err(|_| anyhow::anyhow!("runs.csv line {}: '{s}' is not a number", k + 2))
+        };
+        let metrics = f[2..2 + METRICS.len()]
+            .iter()
+            .map(|s| num(s))
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        out.push((
+            f[0].parse()?,
+            f[1].parse()?,
+            metrics,
+            f[n - 2] == "true",
+            f[n - 1] == "true",
+        ));
+    }
+    Ok(out)
+}
+
+/// `summary.json` of a batch: counts and min/median/max of each metric (over the runs that
+/// have it).
+pub fn batch_summary(records: &[(usize, u64, Vec<Real>, bool, bool)]) -> serde_json::Value {
+    let mut m = serde_json::Map::new();
+    m.insert("runs".into(), records.len().into());
+    m.insert(
+        "stable".into(),
+        records.iter().filter(|r| r.3).count().into(),
+    );
+    m.insert(
+        "passed".into(),
+        records.iter().filter(|r| r.4).count().into(),
+    );
+    let mut metrics = serde_json::Map::new();
+    for (k, name) in METRICS.iter().enumerate() {
+        let mut v: Vec<Real> = records
+            .iter()
+            .map(|r| r.2[k])
+            .filter(|x| x.is_finite())
+            .collect();
+        v.sort_by(|a, b| a.total_cmp(b));
+        let stat = if v.is_empty() {
+            serde_json::Value::Null
+        } else {
+            let med = if v.len() % 2 == 1 {
+                v[v.len() / 2]
+            } else {
+                (v[v.len() / 2 - 1] + v[v.len() / 2]) / 2.0
+            };
+            serde_json::json!({ "min": v[0], "median": med, "max": v[v.len() - 1], "n": v.len() })
+        };
+        metrics.insert(name.to_string(), stat);
+    }
+    m.insert("metrics".into(), serde_json::Value::Object(metrics));
+    serde_json::Value::Object(m)
+}

@@ -1,0 +1,117 @@
+//! Monte Carlo: seeds from (batch seed, index) only; --jobs and sharding do not change a byte.
+use erector::batch::{run_seed, shard_indices};
+use std::path::Path;
+use std::process::Command;
+
+fn erector(args: &[&str]) -> std::process::Output {
+    Command::new(env!("CARGO_BIN_EXE_erector"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap()
+}
+
+#[test]
+fn run_seeds_and_shards() {
+    let s: Vec<u64> = (0..1000).map(|i| run_seed(7, i)).collect();
+    let mut u = s.clone();
+    u.sort();
+    u.dedup();
+    assert_eq!(u.len(), 1000, "seeds collide");
+    assert_eq!(run_seed(7, 3), s[3]);
+    assert_ne!(run_seed(8, 3), s[3]);
+    let mut all: Vec<usize> = (0..3).flat_map(|i| shard_indices(10, (i, 3))).collect();
+    all.sort();
+    assert_eq!(all, (0..10).collect::<Vec<_>>());
+}
+
+#[test]
+fn jobs_and_shards_give_byte_identical_results() {
+    let tmp = std::env::temp_dir().join(format!("erector-mc-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    let d = |n: &str| tmp.join(n).to_string_lossy().into_owned();
+    // a short placement (to 6 s: past the tips' contact) keeps the test at a few seconds
+    let base = [
+        "montecarlo",
+        "scenarios/paper.toml",
+        "--runs",
+        "3",
+        "--seed",
+        "11",
+        "--quiet",
+        "--set",
+        "sim.t_end_s=6",
+    ];
+    let run = |extra: &[&str]| {
+        let mut a: Vec<&str> = base.to_vec();
+        a.extend_from_slice(extra);
+        let o = erector(&a);
+        // a shortened run fails the face criteria (exit 1), but writes its results
+        assert!(
+            o.status.code() == Some(0) || o.status.code() == Some(1),
+            "{}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+    };
+    let (j1, j2) = (d("j1"), d("j2"));
+    run(&["--jobs", "1", "--out", &j1]);
+    run(&["--jobs", "2", "--out", &j2]);
+    let read = |p: &str, f: &str| std::fs::read(Path::new(p).join(f)).unwrap();
+    assert_eq!(read(&j1, "runs.csv"), read(&j2, "runs.csv"));
+    assert_eq!(read(&j1, "summary.json"), read(&j2, "summary.json"));
+    let shards: Vec<String> = (0..3).map(|i| d(&format!("s{i}"))).collect();
+    for (i, s) in shards.iter().enumerate() {
+        run(&["--jobs", "1", "--shard", &format!("{i}/3"), "--out", s]);
+    }
+    let merged = d("merged");
+    let mut args = vec!["merge"];
+    args.extend(shards.iter().map(|s| s.as_str()));
+    args.extend(["--out", &merged]);
+    let o = erector(&args);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    assert_eq!(read(&j1, "runs.csv"), read(&merged, "runs.csv"));
+    assert_eq!(read(&j1, "summary.json"), read(&merged, "summary.json"));
+    let csv = String::from_utf8(read(&j1, "runs.csv")).unwrap();
+    assert_eq!(csv.lines().count(), 4);
+    // the runs differ (each has its own model draw)
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_ne!(rows[0].split(',').nth(4), rows[1].split(',').nth(4));
+    let _ = std::fs::remove_dir_all(&tmp);
+}
+
+#[test]
+fn bad_batch_arguments_exit_2() {
+    for args in [
+        vec!["montecarlo", "scenarios/paper.toml", "--runs", "0"],
+        vec![
+            "montecarlo",
+            "scenarios/paper.toml",
+            "--runs",
+            "3",
+            "--shard",
+            "3/3",
+        ],
+        vec![
+            "montecarlo",
+            "scenarios/paper.toml",
+            "--runs",
+            "3",
+            "--shard",
+            "x",
+        ],
+        vec!["merge", "/nonexistent/dir", "--out", "/tmp/erector-never"],
+    ] {
+        let o = erector(&args);
+        assert_eq!(
+            o.status.code(),
+            Some(2),
+            "{args:?}: {}",
+            String::from_utf8_lossy(&o.stderr)
+        );
+        assert_eq!(
+            String::from_utf8_lossy(&o.stderr).trim().lines().count(),
+            1,
+            "{args:?}"
+        );
+    }
+}
