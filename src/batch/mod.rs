@@ -9,12 +9,13 @@ use crate::Real;
 use rayon::prelude::*;
 use std::path::Path;
 
-/// SplitMix64: the seed of run `index` of a batch seeded `seed`.
+/// SplitMix64: the seed of run `index` of a batch seeded `seed`, 63 bits so that it is a
+/// valid TOML integer (`erector run --seed` reproduces any run of a batch).
 pub fn run_seed(seed: u64, index: usize) -> u64 {
     let mut z = seed.wrapping_add(0x9e37_79b9_7f4a_7c15u64.wrapping_mul(index as u64 + 1));
     z = (z ^ (z >> 30)).wrapping_mul(0xbf58_476d_1ce4_e5b9);
     z = (z ^ (z >> 27)).wrapping_mul(0x94d0_49bb_1331_11eb);
-    z ^ (z >> 31)
+    (z ^ (z >> 31)) >> 1
 }
 
 /// Which runs a shard `i` of `k` owns: `index % k == i`.
