@@ -1,6 +1,7 @@
 //! Command-line interface: one small module a command, each `pub fn run(args) -> Result<()>`;
 //! only `main` turns errors into exit codes (0 ok, 1 a run failed or diverged, 2 bad input).
 pub mod batch;
+pub mod compare;
 pub mod model;
 pub mod run;
 
@@ -39,6 +40,22 @@ pub enum Command {
     ///
     /// Example: erector merge out/s0 out/s1 out/s2 --out out/all
     Merge(batch::MergeArgs),
+    /// The same scenario and seed in engine and analytic contact, side by side.
+    ///
+    /// Example: erector compare scenarios/paper.toml --out results/compare
+    Compare(compare::CompareArgs),
+    /// Draw the paper's figures (SVG and PNG) from a run, a Monte Carlo batch or a comparison.
+    ///
+    /// Example: erector plot results/paper
+    Plot { dir: std::path::PathBuf },
+    /// Validate a scenario and its URDF without running (exit 0 or 2).
+    ///
+    /// Example: erector check scenarios/paper.toml
+    Check {
+        scenario: std::path::PathBuf,
+        #[arg(long = "set", value_name = "KEY=VALUE")]
+        sets: Vec<String>,
+    },
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
@@ -47,6 +64,36 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Run(a) => run::run(a),
         Command::Montecarlo(a) => batch::montecarlo(a),
         Command::Merge(a) => batch::merge(a),
+        Command::Compare(a) => compare::run(a),
+        Command::Check { scenario, sets } => {
+            let sc = run::load(&scenario, &sets, None, None)?;
+            let urdf = crate::sim::setup::resolve_urdf(&sc, &scenario);
+            let b = crate::sim::build(&sc, &urdf).map_err(|e| InputError(e.to_string()))?;
+            println!(
+                "{}: ok, scenario '{}', {} contact, {} acting cylinders of {}, URDF {}",
+                scenario.display(),
+                sc.name,
+                if sc.contact == crate::scenario::ContactMode::Engine {
+                    "engine"
+                } else {
+                    "analytic"
+                },
+                b.env.acting.len(),
+                b.env.tips.len(),
+                urdf.display()
+            );
+            Ok(())
+        }
+        Command::Plot { dir } => {
+            let figs =
+                crate::report::plot::plot_dir(&dir).map_err(|e| InputError(format!("{e:#}")))?;
+            println!(
+                "wrote {} in {} (.svg and .png)",
+                figs.join(", "),
+                dir.display()
+            );
+            Ok(())
+        }
     }
 }
 

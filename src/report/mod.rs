@@ -1,5 +1,7 @@
 //! Run metrics (DESIGN.md §8), accumulated sample by sample (nothing buffered), and the
 //! summary written to `summary.json`.
+pub mod plot;
+
 use crate::Real;
 use serde::{Deserialize, Serialize};
 
