@@ -81,7 +81,7 @@ where
             let c = Palette99::pick(k).to_rgba();
             k += 1;
             chart
-                .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(2)))
+                .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(1)))
                 .map_err(|e| anyhow::anyhow!("{e:?}"))?
                 .label(s.name.clone())
                 .legend(move |(x, y)| {
