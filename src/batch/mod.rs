@@ -9,6 +9,8 @@ use crate::Real;
 use rayon::prelude::*;
 use std::path::Path;
 
+pub mod sweep;
+
 /// SplitMix64: the seed of run `index` of a batch seeded `seed`, 63 bits so that it is a
 /// valid TOML integer (`erector run --seed` reproduces any run of a batch).
 pub fn run_seed(seed: u64, index: usize) -> u64 {
@@ -28,7 +30,17 @@ pub fn shard_indices(runs: usize, shard: (usize, usize)) -> Vec<usize> {
 pub struct RunRow {
     pub index: usize,
     pub seed: u64,
+    /// Sweep parameter values (empty for a Monte Carlo).
+    pub params: Vec<Real>,
     pub summary: Summary,
+}
+
+/// One run of a batch: its index, its scenario (seed already set) and parameter values.
+#[derive(Debug, Clone)]
+pub struct Job {
+    pub index: usize,
+    pub scenario: Scenario,
+    pub params: Vec<Real>,
 }
 
 /// The metric columns of `runs.csv` (wall time left out: it is not reproducible).
@@ -72,38 +84,34 @@ pub fn metric_values(s: &Summary) -> Vec<Real> {
     ]
 }
 
-/// Runs the given indices of a Monte Carlo batch in parallel; `done` is called once per
-/// finished run (from worker threads). Rows come back in index order.
-pub fn montecarlo(
-    base: &Scenario,
-    urdf: &Path,
-    seed: u64,
-    indices: &[usize],
-    jobs: usize,
-    traces: Option<&Path>,
-    done: &(dyn Fn() + Sync),
-) -> anyhow::Result<Vec<RunRow>> {
-    let pool = rayon::ThreadPoolBuilder::new()
-        .num_threads(jobs.max(1))
-        .build()?;
+/// The jobs of a Monte Carlo batch: run `i` is the base scenario with the seed
+/// `run_seed(seed, i)` (its controller-model draw and sensor noise).
+pub fn montecarlo_jobs(base: &Scenario, seed: u64, indices: &[usize]) -> Vec<Job> {
+    indices
+        .iter()
+        .map(|&index| {
+            let mut sc = base.clone();
+            sc.seed = run_seed(seed, index);
+            Job { index, scenario: sc, params: vec![] }
+        })
+        .collect()
+}
+
+/// Runs jobs in parallel on `jobs` threads; `done` is called once per finished run (from
+/// worker threads). Rows come back in index order.
+pub fn run_jobs(list: &[Job], urdf: &Path, jobs: usize, traces: Option<&Path>, done: &(dyn Fn() + Sync)) -> anyhow::Result<Vec<RunRow>> {
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build()?;
     let mut rows: Vec<RunRow> = pool.install(|| {
-        indices
-            .par_iter()
-            .map(|&index| {
-                let mut sc = base.clone();
-                sc.seed = run_seed(seed, index);
-                let mut b = sim::build(&sc, urdf)?;
+        list.par_iter()
+            .map(|job| {
+                let index = job.index;
+                let sc = &job.scenario;
+                let mut b = sim::build(sc, urdf)?;
                 let mut writer = match traces {
                     Some(dir) => {
                         let d = dir.join(format!("run{index:04}"));
                         std::fs::create_dir_all(&d)?;
-                        Some((
-                            TraceWriter::create(
-                                &d.join("trace.csv.partial"),
-                                &trace_header(b.env.acting.len()),
-                            )?,
-                            d,
-                        ))
+                        Some((TraceWriter::create(&d.join("trace.csv.partial"), &trace_header(b.env.acting.len()))?, d))
                     }
                     None => None,
                 };
@@ -113,11 +121,7 @@ pub fn montecarlo(
                     std::fs::rename(d.join("trace.csv.partial"), d.join("trace.csv"))?;
                 }
                 done();
-                Ok(RunRow {
-                    index,
-                    seed: sc.seed,
-                    summary: r.summary,
-                })
+                Ok(RunRow { index, seed: sc.seed, params: job.params.clone(), summary: r.summary })
             })
             .collect::<anyhow::Result<Vec<_>>>()
     })?;
@@ -125,9 +129,13 @@ pub fn montecarlo(
     Ok(rows)
 }
 
-/// `runs.csv` text: index, seed, metrics, stable, pass.
-pub fn runs_csv(rows: &[RunRow]) -> String {
+/// `runs.csv` text: index, seed, parameter columns, metrics, stable, pass.
+pub fn runs_csv(rows: &[RunRow], param_keys: &[String]) -> String {
     let mut s = String::from("index,seed");
+    for k in param_keys {
+        s.push(',');
+        s.push_str(k);
+    }
     for m in METRICS {
         s.push(',');
         s.push_str(m);
@@ -135,6 +143,9 @@ pub fn runs_csv(rows: &[RunRow]) -> String {
     s.push_str(",stable,pass\n");
     for r in rows {
         s.push_str(&format!("{},{}", r.index, r.seed));
+        for v in &r.params {
+            s.push_str(&format!(",{v}"));
+        }
         for v in metric_values(&r.summary) {
             s.push_str(&format!(",{v}"));
         }
@@ -143,37 +154,23 @@ pub fn runs_csv(rows: &[RunRow]) -> String {
     s
 }
 
-/// Parses a `runs.csv` back into (index, seed, metrics, stable, pass) records.
+/// Parses a `runs.csv` back into (index, seed, metrics, stable, pass) records (parameter
+/// columns, if any, are skipped: metrics are found by name).
 pub fn parse_runs_csv(text: &str) -> anyhow::Result<Vec<(usize, u64, Vec<Real>, bool, bool)>> {
     let mut out = Vec::new();
     let mut lines = text.lines();
-    let header = lines
-        .next()
-        .ok_or_else(|| anyhow::anyhow!("empty runs.csv"))?;
-    let n = header.split(',').count();
-    if n != METRICS.len() + 4 {
-        anyhow::bail!("runs.csv has {n} columns, expected {}", METRICS.len() + 4);
-    }
+    let header: Vec<&str> = lines.next().ok_or_else(|| anyhow::anyhow!("empty runs.csv"))?.split(',').collect();
+    let col = |name: &str| header.iter().position(|h| *h == name).ok_or_else(|| anyhow::anyhow!("runs.csv has no column {name}"));
+    let mcols = METRICS.iter().map(|m| col(m)).collect::<anyhow::Result<Vec<_>>>()?;
+    let (cs, cp) = (col("stable")?, col("pass")?);
     for (k, l) in lines.enumerate() {
         let f: Vec<&str> = l.split(',').collect();
-        if f.len() != n {
-            anyhow::bail!("runs.csv line {}: {} fields, expected {n}", k + 2, f.len());
+        if f.len() != header.len() {
+            anyhow::bail!("runs.csv line {}: {} fields, expected {}", k + 2, f.len(), header.len());
         }
-        let num = |s: &str| {
-            s.parse::<Real>()
-                .map_err(|_| anyhow::anyhow!("runs.csv line {}: '{s}' is not a number", k + 2))
-        };
-        let metrics = f[2..2 + METRICS.len()]
-            .iter()
-            .map(|s| num(s))
-            .collect::<anyhow::Result<Vec<_>>>()?;
-        out.push((
-            f[0].parse()?,
-            f[1].parse()?,
-            metrics,
-            f[n - 2] == "true",
-            f[n - 1] == "true",
-        ));
+        let num = |s: &str| s.parse::<Real>().map_err(|_| anyhow::anyhow!("runs.csv line {}: '{s}' is not a number", k + 2));
+        let metrics = mcols.iter().map(|&i| num(f[i])).collect::<anyhow::Result<Vec<_>>>()?;
+        out.push((f[0].parse()?, f[1].parse()?, metrics, f[cs] == "true", f[cp] == "true"));
     }
     Ok(out)
 }

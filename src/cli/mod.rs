@@ -44,6 +44,10 @@ pub enum Command {
     ///
     /// Example: erector compare scenarios/paper.toml --out results/compare
     Compare(compare::CompareArgs),
+    /// Sweep scenario keys (lists, grids, Latin hypercube), optionally Monte Carlo per point.
+    ///
+    /// Example: erector sweep scenarios/sweep_misalignment_slot.toml --jobs 2
+    Sweep(batch::SweepArgs),
     /// Draw the paper's figures (SVG and PNG) from a run, a Monte Carlo batch or a comparison.
     ///
     /// Example: erector plot results/paper
@@ -65,7 +69,17 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Montecarlo(a) => batch::montecarlo(a),
         Command::Merge(a) => batch::merge(a),
         Command::Compare(a) => compare::run(a),
+        Command::Sweep(a) => batch::sweep(a),
         Command::Check { scenario, sets } => {
+            let text = std::fs::read_to_string(&scenario).map_err(|e| InputError(format!("{}: cannot read the file: {e}", scenario.display())))?;
+            if text.lines().any(|l| l.trim_start().starts_with("[[param]]")) {
+                let (sw, pts, urdf, jobs) = batch::sweep_jobs(&scenario)?;
+                for j in &jobs {
+                    crate::sim::build(&j.scenario, &urdf).map_err(|e| InputError(format!("{}: point {}: {e}", scenario.display(), j.index)))?;
+                }
+                println!("{}: ok, sweep '{}', {} points x {} runs over {}", scenario.display(), sw.name, pts.points.len(), sw.runs_per_point, pts.keys.join(", "));
+                return Ok(());
+            }
             let sc = run::load(&scenario, &sets, None, None)?;
             let urdf = crate::sim::setup::resolve_urdf(&sc, &scenario);
             let b = crate::sim::build(&sc, &urdf).map_err(|e| InputError(e.to_string()))?;

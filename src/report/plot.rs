@@ -381,6 +381,8 @@ pub fn compare_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
 pub fn plot_dir(dir: &Path) -> anyhow::Result<Vec<String>> {
     if dir.join("engine/trace.csv").exists() && dir.join("analytic/trace.csv").exists() {
         compare_figures(dir)
+    } else if dir.join("runs.csv").exists() && std::fs::read_to_string(dir.join("batch.json")).map(|t| t.contains("\"sweep\"")).unwrap_or(false) {
+        sweep_figures(dir)
     } else if dir.join("runs.csv").exists() {
         batch_figures(dir)
     } else if dir.join("trace.csv").exists() {
@@ -391,4 +393,79 @@ pub fn plot_dir(dir: &Path) -> anyhow::Result<Vec<String>> {
             dir.display()
         )
     }
+}
+
+/// A sweep's pass/fail map over its first two parameters (pass fraction per point when
+/// there are several runs per point).
+pub fn sweep_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
+    let meta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("batch.json"))?)?;
+    let keys: Vec<String> = meta["params"].as_array().map(|a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect()).unwrap_or_default();
+    if keys.len() < 2 {
+        anyhow::bail!("{}: a pass/fail map needs a sweep over two parameters", dir.display());
+    }
+    let text = std::fs::read_to_string(dir.join("runs.csv"))?;
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n).ok_or_else(|| anyhow::anyhow!("runs.csv: no column {n}"));
+    let (ia, ib, ip) = (col(&keys[0])?, col(&keys[1])?, col("pass")?);
+    let mut cells: Vec<((f64, f64), (usize, usize))> = Vec::new();
+    for l in lines {
+        let f: Vec<&str> = l.split(',').collect();
+        let (a, b): (f64, f64) = (f[ia].parse()?, f[ib].parse()?);
+        let pass = f[ip] == "true";
+        match cells.iter_mut().find(|c| c.0 == (a, b)) {
+            Some(c) => {
+                c.1 .0 += pass as usize;
+                c.1 .1 += 1;
+            }
+            None => cells.push(((a, b), (pass as usize, 1))),
+        }
+    }
+    let stem = dir.join("fig_passfail");
+    let title = format!("pass/fail over {} and {}", keys[0], keys[1]);
+    for svg in [true, false] {
+        let draw_one = |root: DrawingArea<_, plotters::coord::Shift>| -> anyhow::Result<()> { draw_map(root, &title, &keys, &cells) };
+        if svg {
+            draw_one(SVGBackend::new(&stem.with_extension("svg"), (900, 700)).into_drawing_area())?;
+        } else {
+            draw_map(BitMapBackend::new(&stem.with_extension("png"), (900, 700)).into_drawing_area(), &title, &keys, &cells)?;
+        }
+    }
+    Ok(vec!["fig_passfail".into()])
+}
+
+fn draw_map<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, title: &str, keys: &[String], cells: &[((f64, f64), (usize, usize))]) -> anyhow::Result<()>
+where
+    DB::ErrorType: 'static,
+{
+    let er = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e:?}");
+    root.fill(&WHITE).map_err(er)?;
+    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    for ((a, b), _) in cells {
+        x0 = x0.min(*a);
+        x1 = x1.max(*a);
+        y0 = y0.min(*b);
+        y1 = y1.max(*b);
+    }
+    let (px, py) = (((x1 - x0) * 0.08).max(1e-9), ((y1 - y0) * 0.08).max(1e-9));
+    let total_pass: usize = cells.iter().map(|c| c.1 .0).sum();
+    let total: usize = cells.iter().map(|c| c.1 .1).sum();
+    let caption = format!("{title}: {total_pass} of {total} runs pass (green pass, red fail)");
+    let mut chart = ChartBuilder::on(&root)
+        .caption(caption, ("sans-serif", 18))
+        .margin(12)
+        .x_label_area_size(40)
+        .y_label_area_size(70)
+        .build_cartesian_2d(x0 - px..x1 + px, y0 - py..y1 + py)
+        .map_err(er)?;
+    chart.configure_mesh().x_desc(&keys[0]).y_desc(&keys[1]).label_style(("sans-serif", 13)).draw().map_err(er)?;
+    chart
+        .draw_series(cells.iter().map(|((a, b), (p, n))| {
+            let f = *p as f64 / *n as f64;
+            let c = RGBColor((220.0 * (1.0 - f)) as u8, (170.0 * f) as u8, 40);
+            Circle::new((*a, *b), 12, c.filled())
+        }))
+        .map_err(er)?;
+    root.present().map_err(er)?;
+    Ok(())
 }
