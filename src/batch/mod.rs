@@ -92,15 +92,27 @@ pub fn montecarlo_jobs(base: &Scenario, seed: u64, indices: &[usize]) -> Vec<Job
         .map(|&index| {
             let mut sc = base.clone();
             sc.seed = run_seed(seed, index);
-            Job { index, scenario: sc, params: vec![] }
+            Job {
+                index,
+                scenario: sc,
+                params: vec![],
+            }
         })
         .collect()
 }
 
 /// Runs jobs in parallel on `jobs` threads; `done` is called once per finished run (from
 /// worker threads). Rows come back in index order.
-pub fn run_jobs(list: &[Job], urdf: &Path, jobs: usize, traces: Option<&Path>, done: &(dyn Fn() + Sync)) -> anyhow::Result<Vec<RunRow>> {
-    let pool = rayon::ThreadPoolBuilder::new().num_threads(jobs.max(1)).build()?;
+pub fn run_jobs(
+    list: &[Job],
+    urdf: &Path,
+    jobs: usize,
+    traces: Option<&Path>,
+    done: &(dyn Fn() + Sync),
+) -> anyhow::Result<Vec<RunRow>> {
+    let pool = rayon::ThreadPoolBuilder::new()
+        .num_threads(jobs.max(1))
+        .build()?;
     let mut rows: Vec<RunRow> = pool.install(|| {
         list.par_iter()
             .map(|job| {
@@ -111,7 +123,13 @@ pub fn run_jobs(list: &[Job], urdf: &Path, jobs: usize, traces: Option<&Path>, d
                     Some(dir) => {
                         let d = dir.join(format!("run{index:04}"));
                         std::fs::create_dir_all(&d)?;
-                        Some((TraceWriter::create(&d.join("trace.csv.partial"), &trace_header(b.env.acting.len()))?, d))
+                        Some((
+                            TraceWriter::create(
+                                &d.join("trace.csv.partial"),
+                                &trace_header(b.env.acting.len()),
+                            )?,
+                            d,
+                        ))
                     }
                     None => None,
                 };
@@ -121,7 +139,12 @@ pub fn run_jobs(list: &[Job], urdf: &Path, jobs: usize, traces: Option<&Path>, d
                     std::fs::rename(d.join("trace.csv.partial"), d.join("trace.csv"))?;
                 }
                 done();
-                Ok(RunRow { index, seed: sc.seed, params: job.params.clone(), summary: r.summary })
+                Ok(RunRow {
+                    index,
+                    seed: sc.seed,
+                    params: job.params.clone(),
+                    summary: r.summary,
+                })
             })
             .collect::<anyhow::Result<Vec<_>>>()
     })?;
@@ -159,18 +182,47 @@ pub fn runs_csv(rows: &[RunRow], param_keys: &[String]) -> String {
 pub fn parse_runs_csv(text: &str) -> anyhow::Result<Vec<(usize, u64, Vec<Real>, bool, bool)>> {
     let mut out = Vec::new();
     let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().ok_or_else(|| anyhow::anyhow!("empty runs.csv"))?.split(',').collect();
-    let col = |name: &str| header.iter().position(|h| *h == name).ok_or_else(|| anyhow::anyhow!("runs.csv has no column {name}"));
-    let mcols = METRICS.iter().map(|m| col(m)).collect::<anyhow::Result<Vec<_>>>()?;
+    let header: Vec<&str> = lines
+        .next()
+        .ok_or_else(|| anyhow::anyhow!("empty runs.csv"))?
+        .split(',')
+        .collect();
+    let col = |name: &str| {
+        header
+            .iter()
+            .position(|h| *h == name)
+            .ok_or_else(|| anyhow::anyhow!("runs.csv has no column {name}"))
+    };
+    let mcols = METRICS
+        .iter()
+        .map(|m| col(m))
+        .collect::<anyhow::Result<Vec<_>>>()?;
     let (cs, cp) = (col("stable")?, col("pass")?);
     for (k, l) in lines.enumerate() {
         let f: Vec<&str> = l.split(',').collect();
         if f.len() != header.len() {
-            anyhow::bail!("runs.csv line {}: {} fields, expected {}", k + 2, f.len(), header.len());
+            anyhow::bail!(
+                "runs.csv line {}: {} fields, expected {}",
+                k + 2,
+                f.len(),
+                header.len()
+            );
         }
-        let num = |s: &str| s.parse::<Real>().map_err(|_| anyhow::anyhow!("runs.csv line {}: '{s}' is not a number", k + 2));
-        let metrics = mcols.iter().map(|&i| num(f[i])).collect::<anyhow::Result<Vec<_>>>()?;
-        out.push((f[0].parse()?, f[1].parse()?, metrics, f[cs] == "true", f[cp] == "true"));
+        let num = |s: &str| {
+            s.parse::<Real>()
+                .map_err(|_| anyhow::anyhow!("runs.csv line {}: '{s}' is not a number", k + 2))
+        };
+        let metrics = mcols
+            .iter()
+            .map(|&i| num(f[i]))
+            .collect::<anyhow::Result<Vec<_>>>()?;
+        out.push((
+            f[0].parse()?,
+            f[1].parse()?,
+            metrics,
+            f[cs] == "true",
+            f[cp] == "true",
+        ));
     }
     Ok(out)
 }

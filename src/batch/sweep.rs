@@ -72,9 +72,14 @@ pub struct Points {
 }
 
 pub fn load_sweep(path: &Path) -> Result<SweepFile, SweepError> {
-    let e = |m: String| SweepError { file: path.into(), message: m };
-    let text = std::fs::read_to_string(path).map_err(|x| e(format!("cannot read the file: {x}")))?;
-    let s: SweepFile = toml::from_str(&text).map_err(|x| e(x.message().split_whitespace().collect::<Vec<_>>().join(" ")))?;
+    let e = |m: String| SweepError {
+        file: path.into(),
+        message: m,
+    };
+    let text =
+        std::fs::read_to_string(path).map_err(|x| e(format!("cannot read the file: {x}")))?;
+    let s: SweepFile = toml::from_str(&text)
+        .map_err(|x| e(x.message().split_whitespace().collect::<Vec<_>>().join(" ")))?;
     expand(&s).map_err(e)?;
     Ok(s)
 }
@@ -95,24 +100,42 @@ pub fn expand(s: &SweepFile) -> Result<Points, String> {
     for p in &s.param {
         let kinds = p.values.is_some() as u8 + p.range.is_some() as u8 + p.random.is_some() as u8;
         if kinds != 1 {
-            return Err(format!("param '{}': give exactly one of values, range (with steps) or random", p.key));
+            return Err(format!(
+                "param '{}': give exactly one of values, range (with steps) or random",
+                p.key
+            ));
         }
         if let Some(v) = &p.values {
             if v.is_empty() || v.iter().any(|x| !x.is_finite()) {
-                return Err(format!("param '{}': values must be a non-empty list of finite numbers", p.key));
+                return Err(format!(
+                    "param '{}': values must be a non-empty list of finite numbers",
+                    p.key
+                ));
             }
             grid_keys.push(p.key.clone());
             grid_vals.push(v.clone());
         } else if let Some([lo, hi]) = p.range {
-            let n = p.steps.ok_or_else(|| format!("param '{}': range needs steps", p.key))?;
+            let n = p
+                .steps
+                .ok_or_else(|| format!("param '{}': range needs steps", p.key))?;
             if n < 2 || !lo.is_finite() || !hi.is_finite() {
-                return Err(format!("param '{}': range needs finite bounds and steps >= 2", p.key));
+                return Err(format!(
+                    "param '{}': range needs finite bounds and steps >= 2",
+                    p.key
+                ));
             }
             grid_keys.push(p.key.clone());
-            grid_vals.push((0..n).map(|i| lo + (hi - lo) * i as Real / (n - 1) as Real).collect());
+            grid_vals.push(
+                (0..n)
+                    .map(|i| lo + (hi - lo) * i as Real / (n - 1) as Real)
+                    .collect(),
+            );
         } else if let Some([lo, hi]) = p.random {
             if !(lo.is_finite() && hi.is_finite() && lo < hi) {
-                return Err(format!("param '{}': random needs finite bounds lo < hi", p.key));
+                return Err(format!(
+                    "param '{}': random needs finite bounds lo < hi",
+                    p.key
+                ));
             }
             rand_keys.push(p.key.clone());
             rand_ranges.push((lo, hi));
@@ -124,7 +147,10 @@ pub fn expand(s: &SweepFile) -> Result<Points, String> {
     // grid, first parameter slowest
     let mut grid: Vec<Vec<Real>> = vec![vec![]];
     for vals in &grid_vals {
-        grid = grid.into_iter().flat_map(|g| vals.iter().map(move |v| [g.clone(), vec![*v]].concat())).collect();
+        grid = grid
+            .into_iter()
+            .flat_map(|g| vals.iter().map(move |v| [g.clone(), vec![*v]].concat()))
+            .collect();
     }
     // Latin hypercube: per random parameter a shuffled stratum per sample
     let lhs: Vec<Vec<Real>> = if rand_keys.is_empty() {
@@ -140,13 +166,21 @@ pub fn expand(s: &SweepFile) -> Result<Points, String> {
                     let j = rng.random_range(0..=i);
                     strata.swap(i, j);
                 }
-                strata.iter().map(|&k| lo + (hi - lo) * (k as Real + rng.random_range(0.0..1.0)) / n as Real).collect()
+                strata
+                    .iter()
+                    .map(|&k| lo + (hi - lo) * (k as Real + rng.random_range(0.0..1.0)) / n as Real)
+                    .collect()
             })
             .collect();
-        (0..n).map(|i| cols.iter().map(|c| c[i]).collect()).collect()
+        (0..n)
+            .map(|i| cols.iter().map(|c| c[i]).collect())
+            .collect()
     };
     let mut keys = grid_keys;
     keys.extend(rand_keys);
-    let points = grid.iter().flat_map(|g| lhs.iter().map(move |l| [g.clone(), l.clone()].concat())).collect();
+    let points = grid
+        .iter()
+        .flat_map(|g| lhs.iter().map(move |l| [g.clone(), l.clone()].concat()))
+        .collect();
     Ok(Points { keys, points })
 }

@@ -31,8 +31,14 @@ pub struct MonteCarloArgs {
     /// Also write every run's trace (DIR/runs/runNNNN/trace.csv).
     #[arg(long)]
     pub traces: bool,
+    /// Draw Fig. 12 when done (needs --traces).
+    #[arg(long)]
+    pub plot: bool,
     #[arg(long)]
     pub quiet: bool,
+    /// Print the batch summary as JSON.
+    #[arg(long)]
+    pub json: bool,
 }
 
 #[derive(Args, Debug)]
@@ -117,7 +123,13 @@ pub fn montecarlo(a: MonteCarloArgs) -> anyhow::Result<()> {
         }
     };
     let traces = a.traces.then(|| out.join("runs"));
-    let rows = batch::run_jobs(&batch::montecarlo_jobs(&sc, seed, &indices), &urdf, jobs, traces.as_deref(), &done)?;
+    let rows = batch::run_jobs(
+        &batch::montecarlo_jobs(&sc, seed, &indices),
+        &urdf,
+        jobs,
+        traces.as_deref(),
+        &done,
+    )?;
     if let Some(b) = bar {
         b.finish_and_clear();
     }
@@ -130,7 +142,12 @@ pub fn montecarlo(a: MonteCarloArgs) -> anyhow::Result<()> {
         &out.join("batch.json"),
         &(serde_json::to_string_pretty(&meta)? + "\n"),
     )?;
-    if !a.quiet {
+    if a.plot {
+        crate::report::plot::batch_figures(&out)?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else if !a.quiet {
         println!(
             "{} Monte Carlo: {} runs (shard {}/{}), {} stable, {} passed; wrote {}/runs.csv and summary.json",
             sc.name,
@@ -257,21 +274,40 @@ pub struct SweepArgs {
 }
 
 /// The jobs of a sweep (also used by `check`): point i, repetition k is run i·R + k.
-pub fn sweep_jobs(path: &Path) -> anyhow::Result<(batch::sweep::SweepFile, batch::sweep::Points, PathBuf, Vec<batch::Job>)> {
+pub fn sweep_jobs(
+    path: &Path,
+) -> anyhow::Result<(
+    batch::sweep::SweepFile,
+    batch::sweep::Points,
+    PathBuf,
+    Vec<batch::Job>,
+)> {
     let sw = batch::sweep::load_sweep(path).map_err(|e| InputError(e.to_string()))?;
-    let pts = batch::sweep::expand(&sw).map_err(|e| InputError(format!("{}: {e}", path.display())))?;
+    let pts =
+        batch::sweep::expand(&sw).map_err(|e| InputError(format!("{}: {e}", path.display())))?;
     let base_path = path.parent().unwrap_or(Path::new(".")).join(&sw.base);
-    let base = crate::scenario::load_scenario(&base_path, &sw.set).map_err(|e| InputError(e.to_string()))?;
+    let base = crate::scenario::load_scenario(&base_path, &sw.set)
+        .map_err(|e| InputError(e.to_string()))?;
     let urdf = sim::setup::resolve_urdf(&base, &base_path);
     let mut jobs = Vec::new();
     for (i, p) in pts.points.iter().enumerate() {
-        let sets: Vec<String> = pts.keys.iter().zip(p).map(|(k, v)| format!("{k}={v}")).collect();
-        let sc = crate::scenario::apply_sets(&base, &sets, path).map_err(|e| InputError(e.to_string()))?;
+        let sets: Vec<String> = pts
+            .keys
+            .iter()
+            .zip(p)
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        let sc = crate::scenario::apply_sets(&base, &sets, path)
+            .map_err(|e| InputError(e.to_string()))?;
         for k in 0..sw.runs_per_point {
             let index = i * sw.runs_per_point + k;
             let mut s = sc.clone();
             s.seed = batch::run_seed(sw.seed, index);
-            jobs.push(batch::Job { index, scenario: s, params: p.clone() });
+            jobs.push(batch::Job {
+                index,
+                scenario: s,
+                params: p.clone(),
+            });
         }
     }
     Ok((sw, pts, urdf, jobs))
@@ -281,14 +317,32 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
     let (sw, pts, urdf, all) = sweep_jobs(&a.sweep)?;
     // validate the geometry of every point before spending cores
     for j in &all {
-        sim::build(&j.scenario, &urdf).map_err(|e| InputError(format!("{}: point {}: {e}", a.sweep.display(), j.index)))?;
+        sim::build(&j.scenario, &urdf)
+            .map_err(|e| InputError(format!("{}: point {}: {e}", a.sweep.display(), j.index)))?;
     }
-    let shard = a.shard.as_deref().map(parse_shard).transpose()?.unwrap_or((0, 1));
-    let list: Vec<batch::Job> = all.iter().filter(|j| j.index % shard.1 == shard.0).cloned().collect();
-    let out = a.out.clone().unwrap_or_else(|| PathBuf::from("results").join(&sw.name));
+    let shard = a
+        .shard
+        .as_deref()
+        .map(parse_shard)
+        .transpose()?
+        .unwrap_or((0, 1));
+    let list: Vec<batch::Job> = all
+        .iter()
+        .filter(|j| j.index % shard.1 == shard.0)
+        .cloned()
+        .collect();
+    let out = a
+        .out
+        .clone()
+        .unwrap_or_else(|| PathBuf::from("results").join(&sw.name));
     std::fs::create_dir_all(&out)?;
-    let jobs = a.jobs.unwrap_or_else(|| std::thread::available_parallelism().map(|n| n.get()).unwrap_or(1));
-    let bar = (!a.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| indicatif::ProgressBar::new(list.len() as u64));
+    let jobs = a.jobs.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    });
+    let bar = (!a.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
+        .then(|| indicatif::ProgressBar::new(list.len() as u64));
     let done = || {
         if let Some(b) = &bar {
             b.inc(1);
@@ -304,7 +358,10 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
         "seed": sw.seed, "runs": all.len(), "points": pts.points.len(), "runs_per_point": sw.runs_per_point,
         "params": pts.keys, "shard": shard.0, "of": shard.1,
     });
-    write_atomic(&out.join("batch.json"), &(serde_json::to_string_pretty(&meta)? + "\n"))?;
+    write_atomic(
+        &out.join("batch.json"),
+        &(serde_json::to_string_pretty(&meta)? + "\n"),
+    )?;
     if !a.quiet {
         println!(
             "{} sweep: {} points x {} runs, {} stable, {} passed; wrote {}/runs.csv and summary.json",

@@ -23,6 +23,9 @@ pub struct CompareArgs {
     pub seed: Option<u64>,
     #[arg(long)]
     pub quiet: bool,
+    /// Draw the overlays when done.
+    #[arg(long)]
+    pub plot: bool,
 }
 
 fn run_mode(
@@ -100,6 +103,9 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let tmp = out.join("compare.json.partial");
     std::fs::write(&tmp, serde_json::to_string_pretty(&j)? + "\n")?;
     std::fs::rename(&tmp, out.join("compare.json"))?;
+    if a.plot {
+        crate::report::plot::compare_figures(&out)?;
+    }
     if !a.quiet {
         println!(
             "{}: engine {} / analytic {}; ring contact {:?} vs {:?} s, C.y force RMS difference {:.2} N, ring impulse {:.1} vs {:.1} N s; wrote {}/compare.json",

@@ -71,13 +71,27 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Compare(a) => compare::run(a),
         Command::Sweep(a) => batch::sweep(a),
         Command::Check { scenario, sets } => {
-            let text = std::fs::read_to_string(&scenario).map_err(|e| InputError(format!("{}: cannot read the file: {e}", scenario.display())))?;
-            if text.lines().any(|l| l.trim_start().starts_with("[[param]]")) {
+            let text = std::fs::read_to_string(&scenario).map_err(|e| {
+                InputError(format!("{}: cannot read the file: {e}", scenario.display()))
+            })?;
+            if text
+                .lines()
+                .any(|l| l.trim_start().starts_with("[[param]]"))
+            {
                 let (sw, pts, urdf, jobs) = batch::sweep_jobs(&scenario)?;
                 for j in &jobs {
-                    crate::sim::build(&j.scenario, &urdf).map_err(|e| InputError(format!("{}: point {}: {e}", scenario.display(), j.index)))?;
+                    crate::sim::build(&j.scenario, &urdf).map_err(|e| {
+                        InputError(format!("{}: point {}: {e}", scenario.display(), j.index))
+                    })?;
                 }
-                println!("{}: ok, sweep '{}', {} points x {} runs over {}", scenario.display(), sw.name, pts.points.len(), sw.runs_per_point, pts.keys.join(", "));
+                println!(
+                    "{}: ok, sweep '{}', {} points x {} runs over {}",
+                    scenario.display(),
+                    sw.name,
+                    pts.points.len(),
+                    sw.runs_per_point,
+                    pts.keys.join(", ")
+                );
                 return Ok(());
             }
             let sc = run::load(&scenario, &sets, None, None)?;

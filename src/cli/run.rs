@@ -28,6 +28,9 @@ pub struct RunArgs {
     /// Print the summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Draw the figures (Fig. 9-11) into DIR when the run ends.
+    #[arg(long)]
+    pub plot: bool,
 }
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy)]
@@ -94,6 +97,9 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let tmp = out.join("summary.json.partial");
     std::fs::write(&tmp, serde_json::to_string_pretty(s)? + "\n")?;
     std::fs::rename(&tmp, out.join("summary.json"))?;
+    if a.plot {
+        crate::report::plot::run_figures(&out)?;
+    }
     if a.json {
         println!("{}", serde_json::to_string_pretty(s)?);
     } else if !a.quiet {

@@ -381,7 +381,11 @@ pub fn compare_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
 pub fn plot_dir(dir: &Path) -> anyhow::Result<Vec<String>> {
     if dir.join("engine/trace.csv").exists() && dir.join("analytic/trace.csv").exists() {
         compare_figures(dir)
-    } else if dir.join("runs.csv").exists() && std::fs::read_to_string(dir.join("batch.json")).map(|t| t.contains("\"sweep\"")).unwrap_or(false) {
+    } else if dir.join("runs.csv").exists()
+        && std::fs::read_to_string(dir.join("batch.json"))
+            .map(|t| t.contains("\"sweep\""))
+            .unwrap_or(false)
+    {
         sweep_figures(dir)
     } else if dir.join("runs.csv").exists() {
         batch_figures(dir)
@@ -398,15 +402,31 @@ pub fn plot_dir(dir: &Path) -> anyhow::Result<Vec<String>> {
 /// A sweep's pass/fail map over its first two parameters (pass fraction per point when
 /// there are several runs per point).
 pub fn sweep_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
-    let meta: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(dir.join("batch.json"))?)?;
-    let keys: Vec<String> = meta["params"].as_array().map(|a| a.iter().filter_map(|v| v.as_str().map(String::from)).collect()).unwrap_or_default();
+    let meta: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("batch.json"))?)?;
+    let keys: Vec<String> = meta["params"]
+        .as_array()
+        .map(|a| {
+            a.iter()
+                .filter_map(|v| v.as_str().map(String::from))
+                .collect()
+        })
+        .unwrap_or_default();
     if keys.len() < 2 {
-        anyhow::bail!("{}: a pass/fail map needs a sweep over two parameters", dir.display());
+        anyhow::bail!(
+            "{}: a pass/fail map needs a sweep over two parameters",
+            dir.display()
+        );
     }
     let text = std::fs::read_to_string(dir.join("runs.csv"))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
-    let col = |n: &str| header.iter().position(|h| *h == n).ok_or_else(|| anyhow::anyhow!("runs.csv: no column {n}"));
+    let col = |n: &str| {
+        header
+            .iter()
+            .position(|h| *h == n)
+            .ok_or_else(|| anyhow::anyhow!("runs.csv: no column {n}"))
+    };
     let (ia, ib, ip) = (col(&keys[0])?, col(&keys[1])?, col("pass")?);
     let mut cells: Vec<((f64, f64), (usize, usize))> = Vec::new();
     for l in lines {
@@ -424,23 +444,40 @@ pub fn sweep_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
     let stem = dir.join("fig_passfail");
     let title = format!("pass/fail over {} and {}", keys[0], keys[1]);
     for svg in [true, false] {
-        let draw_one = |root: DrawingArea<_, plotters::coord::Shift>| -> anyhow::Result<()> { draw_map(root, &title, &keys, &cells) };
+        let draw_one = |root: DrawingArea<_, plotters::coord::Shift>| -> anyhow::Result<()> {
+            draw_map(root, &title, &keys, &cells)
+        };
         if svg {
             draw_one(SVGBackend::new(&stem.with_extension("svg"), (900, 700)).into_drawing_area())?;
         } else {
-            draw_map(BitMapBackend::new(&stem.with_extension("png"), (900, 700)).into_drawing_area(), &title, &keys, &cells)?;
+            draw_map(
+                BitMapBackend::new(&stem.with_extension("png"), (900, 700)).into_drawing_area(),
+                &title,
+                &keys,
+                &cells,
+            )?;
         }
     }
     Ok(vec!["fig_passfail".into()])
 }
 
-fn draw_map<DB: DrawingBackend>(root: DrawingArea<DB, plotters::coord::Shift>, title: &str, keys: &[String], cells: &[((f64, f64), (usize, usize))]) -> anyhow::Result<()>
+fn draw_map<DB: DrawingBackend>(
+    root: DrawingArea<DB, plotters::coord::Shift>,
+    title: &str,
+    keys: &[String],
+    cells: &[((f64, f64), (usize, usize))],
+) -> anyhow::Result<()>
 where
     DB::ErrorType: 'static,
 {
     let er = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e:?}");
     root.fill(&WHITE).map_err(er)?;
-    let (mut x0, mut x1, mut y0, mut y1) = (f64::INFINITY, f64::NEG_INFINITY, f64::INFINITY, f64::NEG_INFINITY);
+    let (mut x0, mut x1, mut y0, mut y1) = (
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+        f64::INFINITY,
+        f64::NEG_INFINITY,
+    );
     for ((a, b), _) in cells {
         x0 = x0.min(*a);
         x1 = x1.max(*a);
@@ -458,7 +495,13 @@ where
         .y_label_area_size(70)
         .build_cartesian_2d(x0 - px..x1 + px, y0 - py..y1 + py)
         .map_err(er)?;
-    chart.configure_mesh().x_desc(&keys[0]).y_desc(&keys[1]).label_style(("sans-serif", 13)).draw().map_err(er)?;
+    chart
+        .configure_mesh()
+        .x_desc(&keys[0])
+        .y_desc(&keys[1])
+        .label_style(("sans-serif", 13))
+        .draw()
+        .map_err(er)?;
     chart
         .draw_series(cells.iter().map(|((a, b), (p, n))| {
             let f = *p as f64 / *n as f64;
