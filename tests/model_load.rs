@@ -89,3 +89,20 @@ fn perturbation_stays_in_bounds_and_is_reproducible() {
     let (b, _) = m.perturbed(&PerturbSpec::default(), 2).unwrap();
     assert_ne!(a, b, "different seeds, different models");
 }
+
+#[test]
+fn switching_one_error_source_off_keeps_the_other_factors() {
+    let m = RobotModel::from_file(ERECTOR).unwrap();
+    let all = PerturbSpec::default();
+    let no_len = PerturbSpec { length: 0.0, ..all };
+    let (_, a) = m.perturbed(&all, 9).unwrap();
+    let (_, b) = m.perturbed(&no_len, 9).unwrap();
+    for (x, y) in a.links.iter().zip(&b.links) {
+        assert_eq!(
+            x[0], y[0],
+            "mass factor changed when lengths were switched off"
+        );
+        assert_eq!(x[1], y[1]);
+        assert!(y[2..].iter().all(|f| *f == 1.0));
+    }
+}

@@ -57,24 +57,24 @@ pub struct PerturbFactors {
     pub joints: Vec<[Real; 3]>,
 }
 
+/// A factor `1 + bound · u`, `u` in [-1, 1] from the distribution. The unit draw is taken
+/// whatever the bound (also 0), so changing one bound leaves every other factor as it was:
+/// experiments that switch one error source off are controlled.
 fn draw(rng: &mut ChaCha8Rng, bound: Real, dist: Distribution) -> Real {
-    if bound <= 0.0 {
-        return 1.0;
-    }
-    let e = match dist {
-        Distribution::Uniform => rng.random_range(-bound..=bound),
+    let u = match dist {
+        Distribution::Uniform => rng.random_range(-1.0..=1.0),
         Distribution::TruncatedNormal => loop {
             // Box-Muller, so the stream is ours and stable across rand versions
             let u1: Real = rng.random_range(Real::EPSILON..1.0);
             let u2: Real = rng.random_range(0.0..1.0);
             let z = (-2.0 * u1.ln()).sqrt() * (2.0 * std::f64::consts::PI * u2).cos();
-            let e = z * bound / 2.0;
-            if e.abs() <= bound {
-                break e;
+            let u = z / 2.0;
+            if u.abs() <= 1.0 {
+                break u;
             }
         },
     };
-    1.0 + e
+    1.0 + bound.max(0.0) * u
 }
 
 /// A perturbed copy of `desc` and the factors used.
