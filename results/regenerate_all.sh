@@ -1,0 +1,20 @@
+#!/usr/bin/env bash
+# Regenerates every committed result (about 3 minutes on 2 cores). Traces are not kept.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cargo build --release -q
+E=./target/release/erector
+bash results/paper/regenerate.sh
+$E run scenarios/paper.toml --quiet --plot --out results/paper || true
+$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --out results/montecarlo || true
+$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --set controller.laws.rz=position --out results/montecarlo_pitch_position || true
+tmp=$(mktemp -d)
+$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --traces --out "$tmp" || true
+$E plot "$tmp" && cp "$tmp"/fig12_montecarlo.* results/montecarlo/ && rm -rf "$tmp"
+$E compare scenarios/paper.toml --quiet --plot --out results/compare
+$E sweep scenarios/sweep_misalignment_slot.toml --jobs 2 --quiet --out results/sweep_misalignment_slot
+$E plot results/sweep_misalignment_slot
+$E sweep scenarios/sweep_segment_tolerances.toml --jobs 2 --quiet --out results/sweep_segment_tolerances
+$E plot results/sweep_segment_tolerances
+find results -name trace.csv -delete
+rm -f results/compare/compare.csv
