@@ -271,6 +271,12 @@ pub struct SweepArgs {
     pub out: Option<PathBuf>,
     #[arg(long)]
     pub quiet: bool,
+    /// Print the batch summary as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Draw the pass/fail map when done.
+    #[arg(long)]
+    pub plot: bool,
 }
 
 /// The jobs of a sweep (also used by `check`): point i, repetition k is run i·R + k.
@@ -362,7 +368,12 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
         &out.join("batch.json"),
         &(serde_json::to_string_pretty(&meta)? + "\n"),
     )?;
-    if !a.quiet {
+    if a.plot {
+        crate::report::plot::sweep_figures(&out)?;
+    }
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&summary)?);
+    } else if !a.quiet {
         println!(
             "{} sweep: {} points x {} runs, {} stable, {} passed; wrote {}/runs.csv and summary.json",
             sw.name,

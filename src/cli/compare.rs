@@ -26,6 +26,9 @@ pub struct CompareArgs {
     /// Draw the overlays when done.
     #[arg(long)]
     pub plot: bool,
+    /// Print compare.json to stdout.
+    #[arg(long)]
+    pub json: bool,
 }
 
 fn run_mode(
@@ -106,7 +109,9 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     if a.plot {
         crate::report::plot::compare_figures(&out)?;
     }
-    if !a.quiet {
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&j)?);
+    } else if !a.quiet {
         println!(
             "{}: engine {} / analytic {}; ring contact {:?} vs {:?} s, C.y force RMS difference {:.2} N, ring impulse {:.1} vs {:.1} N s; wrote {}/compare.json",
             sc.name,

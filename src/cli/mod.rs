@@ -1,6 +1,7 @@
 //! Command-line interface: one small module a command, each `pub fn run(args) -> Result<()>`;
 //! only `main` turns errors into exit codes (0 ok, 1 a run failed or diverged, 2 bad input).
 pub mod batch;
+pub mod bench;
 pub mod compare;
 pub mod model;
 pub mod run;
@@ -48,6 +49,10 @@ pub enum Command {
     ///
     /// Example: erector sweep scenarios/sweep_misalignment_slot.toml --jobs 2
     Sweep(batch::SweepArgs),
+    /// Measure the costs: model terms, controller update, plant step, full loop, Monte Carlo.
+    ///
+    /// Example: erector bench --json
+    Bench(bench::BenchArgs),
     /// Draw the paper's figures (SVG and PNG) from a run, a Monte Carlo batch or a comparison.
     ///
     /// Example: erector plot results/paper
@@ -70,6 +75,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Merge(a) => batch::merge(a),
         Command::Compare(a) => compare::run(a),
         Command::Sweep(a) => batch::sweep(a),
+        Command::Bench(a) => bench::run(a),
         Command::Check { scenario, sets } => {
             let text = std::fs::read_to_string(&scenario).map_err(|e| {
                 InputError(format!("{}: cannot read the file: {e}", scenario.display()))

@@ -1,0 +1,246 @@
+//! `erector bench [SCENARIO] [--json]`: medians and spread of the costs that matter, with
+//! warm-up and many repetitions (wall clock; no timed assertions anywhere in the tests).
+use super::run::load;
+use crate::batch;
+use crate::control::Controller;
+use crate::dynamics::{self, crba::crba, jacobian, rnea::rnea, DynData};
+use crate::scenario::ContactMode;
+use crate::sensor::{FtReading, Measurements};
+use crate::sim;
+use clap::Args;
+use nalgebra::Vector3;
+use serde::Serialize;
+use std::path::PathBuf;
+use std::time::Instant;
+
+#[derive(Args, Debug)]
+pub struct BenchArgs {
+    /// The scenario (default scenarios/paper.toml).
+    #[arg(default_value = "scenarios/paper.toml")]
+    pub scenario: PathBuf,
+    /// Print the figures as JSON.
+    #[arg(long)]
+    pub json: bool,
+    /// Runs per Monte Carlo throughput measurement.
+    #[arg(long, default_value_t = 4)]
+    pub mc_runs: usize,
+}
+
+/// Median and 10th/90th percentile of per-call times (µs).
+#[derive(Debug, Clone, Copy, Serialize)]
+pub struct Stat {
+    pub median_us: f64,
+    pub p10_us: f64,
+    pub p90_us: f64,
+}
+
+/// Times `f` in `batches` batches of `per` calls after a warm-up; per-call µs.
+pub fn time_it(batches: usize, per: usize, mut f: impl FnMut()) -> Stat {
+    for _ in 0..per {
+        f();
+    }
+    let mut v: Vec<f64> = (0..batches)
+        .map(|_| {
+            let t = Instant::now();
+            for _ in 0..per {
+                f();
+            }
+            t.elapsed().as_secs_f64() * 1e6 / per as f64
+        })
+        .collect();
+    v.sort_by(|a, b| a.total_cmp(b));
+    let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
+    Stat {
+        median_us: q(0.5),
+        p10_us: q(0.1),
+        p90_us: q(0.9),
+    }
+}
+
+#[derive(Debug, Serialize)]
+pub struct Bench {
+    pub machine: String,
+    pub crba: Stat,
+    pub bias_rnea: Stat,
+    pub gravity: Stat,
+    pub jacobian: Stat,
+    pub jdot_qdot: Stat,
+    pub all_model_terms: Stat,
+    pub controller_update: Stat,
+    pub plant_step_engine: Stat,
+    pub plant_step_analytic: Stat,
+    pub loop_us_per_sim_ms_engine: f64,
+    pub loop_us_per_sim_ms_analytic: f64,
+    pub paper_wall_s_engine: f64,
+    pub paper_realtime_factor_engine: f64,
+    pub montecarlo_runs_per_s_jobs1: f64,
+    pub montecarlo_runs_per_s_all: f64,
+    pub cores: usize,
+}
+
+pub fn run(a: BenchArgs) -> anyhow::Result<()> {
+    let sc = load(&a.scenario, &[], None, None)?;
+    let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
+    let b = sim::build(&sc, &urdf).map_err(|e| super::InputError(e.to_string()))?;
+    let m = b.controller_model.clone();
+    let seg = b.segment_frame;
+    let mut d = DynData::new(&m);
+    let q = [0.0, 0.05, -0.05, 0.1, 0.01, -0.01, 0.02];
+    let qd = [0.0, 0.01, -0.01, 0.05, 0.001, 0.002, 0.01];
+    let mut out = [0.0; 7];
+    let (nb, per) = (200, 200);
+    let crba_t = time_it(nb, per, || {
+        std::hint::black_box(crba(&m, &mut d, &q)[(0, 0)]);
+    });
+    let bias_t = time_it(nb, per, || {
+        dynamics::bias(&m, &mut d, &q, &qd, &mut out);
+        std::hint::black_box(out[1]);
+    });
+    let grav_t = time_it(nb, per, || {
+        dynamics::gravity(&m, &mut d, &q, &mut out);
+        std::hint::black_box(out[1]);
+    });
+    let jac_t = time_it(nb, per, || {
+        std::hint::black_box(jacobian::frame_jacobian(&m, &mut d, &q, seg)[(0, 1)]);
+    });
+    let jd_t = time_it(nb, per, || {
+        std::hint::black_box(jacobian::frame_jdot_qdot(&m, &mut d, &q, &qd, seg)[0]);
+    });
+    let all_t = time_it(nb, per, || {
+        std::hint::black_box(crba(&m, &mut d, &q)[(0, 0)]);
+        std::hint::black_box(rnea(&m, &mut d, &q, &qd, &qd)[0]);
+        std::hint::black_box(jacobian::frame_jacobian(&m, &mut d, &q, seg)[(0, 1)]);
+        std::hint::black_box(jacobian::frame_jdot_qdot(&m, &mut d, &q, &qd, seg)[0]);
+    });
+    let mut ctrl = Controller::new(m.clone(), &sc.controller, seg, b.sensor_frame);
+    let tips: Vec<Vector3<f64>> = b
+        .env
+        .acting
+        .iter()
+        .map(|k| b.env.tip_position(&b.plant, *k))
+        .collect();
+    let meas = Measurements {
+        t: 0.0,
+        q: q.to_vec(),
+        qd: qd.to_vec(),
+        ft: FtReading {
+            force_S: Vector3::new(0.0, 500.0, 0.0),
+            torque_S: Vector3::new(800.0, 0.0, 0.0),
+            valid: true,
+        },
+        tips_W: tips,
+    };
+    let ctrl_t = time_it(nb, per, || {
+        std::hint::black_box(ctrl.update(&meas).tau[1]);
+    });
+    // the bare engine step of the same world, both modes (robot at rest, no contact)
+    let step_t = |mode: ContactMode| -> anyhow::Result<Stat> {
+        let mut s = sc.clone();
+        s.contact = mode;
+        let mut bb = sim::build(&s, &urdf).map_err(|e| super::InputError(e.to_string()))?;
+        Ok(time_it(50, 40, || bb.plant.world.step()))
+    };
+    let pse = step_t(ContactMode::Engine)?;
+    let psa = step_t(ContactMode::Analytic)?;
+    // whole paper run, no trace
+    let whole = |mode: ContactMode| -> anyhow::Result<(f64, usize)> {
+        let mut s = sc.clone();
+        s.contact = mode;
+        let mut bb = sim::build(&s, &urdf).map_err(|e| super::InputError(e.to_string()))?;
+        let t = Instant::now();
+        let r = sim::run::run(&mut bb, None, |_| {})?;
+        Ok((t.elapsed().as_secs_f64(), r.summary.steps))
+    };
+    let (we, ne) = whole(ContactMode::Engine)?;
+    let (wa, na) = whole(ContactMode::Analytic)?;
+    let sim_ms = |n: usize| n as f64 * sc.sim.dt_s * 1e3;
+    let cores = std::thread::available_parallelism()
+        .map(|n| n.get())
+        .unwrap_or(1);
+    let mc = |jobs: usize| -> anyhow::Result<f64> {
+        let idx: Vec<usize> = (0..a.mc_runs).collect();
+        let t = Instant::now();
+        batch::run_jobs(
+            &batch::montecarlo_jobs(&sc, sc.seed, &idx),
+            &urdf,
+            jobs,
+            None,
+            &|| {},
+        )?;
+        Ok(a.mc_runs as f64 / t.elapsed().as_secs_f64())
+    };
+    let mc1 = mc(1)?;
+    let mcn = mc(cores)?;
+    let bench = Bench {
+        machine: machine(),
+        crba: crba_t,
+        bias_rnea: bias_t,
+        gravity: grav_t,
+        jacobian: jac_t,
+        jdot_qdot: jd_t,
+        all_model_terms: all_t,
+        controller_update: ctrl_t,
+        plant_step_engine: pse,
+        plant_step_analytic: psa,
+        loop_us_per_sim_ms_engine: we * 1e6 / sim_ms(ne),
+        loop_us_per_sim_ms_analytic: wa * 1e6 / sim_ms(na),
+        paper_wall_s_engine: we,
+        paper_realtime_factor_engine: sim_ms(ne) / 1e3 / we,
+        montecarlo_runs_per_s_jobs1: mc1,
+        montecarlo_runs_per_s_all: mcn,
+        cores,
+    };
+    if a.json {
+        println!("{}", serde_json::to_string_pretty(&bench)?);
+    } else {
+        let s = |n: &str, x: &Stat| {
+            println!(
+                "  {n:28} {:9.3} µs  (p10 {:.3}, p90 {:.3})",
+                x.median_us, x.p10_us, x.p90_us
+            )
+        };
+        println!("{}", bench.machine);
+        s("D(q) (CRBA)", &bench.crba);
+        s("C q̇ + φ (RNEA)", &bench.bias_rnea);
+        s("φ(q)", &bench.gravity);
+        s("J (segment frame)", &bench.jacobian);
+        s("J̇ q̇", &bench.jdot_qdot);
+        s("all model terms", &bench.all_model_terms);
+        s("controller update", &bench.controller_update);
+        s("plant step, engine", &bench.plant_step_engine);
+        s("plant step, analytic", &bench.plant_step_analytic);
+        println!(
+            "  full loop: {:.1} µs per simulated ms (engine), {:.1} (analytic)",
+            bench.loop_us_per_sim_ms_engine, bench.loop_us_per_sim_ms_analytic
+        );
+        println!(
+            "  paper scenario: {:.2} s wall, real-time factor {:.1}",
+            bench.paper_wall_s_engine, bench.paper_realtime_factor_engine
+        );
+        println!(
+            "  Monte Carlo: {:.2} runs/s with 1 job, {:.2} with {} ({:.2}x)",
+            mc1,
+            mcn,
+            cores,
+            mcn / mc1
+        );
+    }
+    Ok(())
+}
+
+fn machine() -> String {
+    let cpu = std::fs::read_to_string("/proc/cpuinfo")
+        .ok()
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .map(|l| l.split(':').nth(1).unwrap_or("").trim().to_string())
+        })
+        .unwrap_or_else(|| "unknown CPU".into());
+    format!(
+        "{cpu}, {} cores",
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    )
+}
