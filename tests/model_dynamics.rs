@@ -273,3 +273,28 @@ fn erector_start_pose_puts_the_segment_at_the_crown_and_is_well_conditioned() {
     let cond = sv.max() / sv.min();
     assert!(cond < 100.0, "condition number {cond}");
 }
+
+#[test]
+fn all_terms_in_one_pass_equals_the_separate_algorithms() {
+    let m = erector();
+    let seg = m.frame_id("segment").unwrap();
+    let mut d = DynData::new(&m);
+    let mut rng = ChaCha8Rng::seed_from_u64(6);
+    for _ in 0..20 {
+        let (q, qd, _) = random_state(&m, &mut rng);
+        let jd = jacobian::frame_jdot_qdot(&m, &mut d, &q, &qd, seg);
+        let j = jacobian::frame_jacobian(&m, &mut d, &q, seg).clone();
+        let dm = crba(&m, &mut d, &q).clone();
+        let mut b = vec![0.0; 7];
+        dynamics::bias(&m, &mut d, &q, &qd, &mut b);
+        let jd2 = jacobian::all_terms(&m, &mut d, &q, &qd, seg);
+        // same arithmetic up to the order of a gravity term: round-off only
+        assert!((jd - jd2).abs().max() < 1e-9, "J̇q̇ {jd} vs {jd2}");
+        assert!((&j - &d.jacobian).abs().max() < 1e-12);
+        assert!((&dm - &d.mass_matrix).abs().max() < 1e-9);
+        assert!(b
+            .iter()
+            .zip(d.tau.iter())
+            .all(|(x, y)| (x - y).abs() < 1e-9));
+    }
+}

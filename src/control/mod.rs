@@ -21,7 +21,7 @@
 //! and `h_d = -f_d` along C.y, so `f_d = 500 N` means "the sensor reads +500 N along C.y".
 //! The force law's position `x` is the segment's displacement relative to the tips since
 //! the force axis engaged (bumpless transfer; the tips move with C).
-use crate::dynamics::{self, jacobian, kinematics, DynData};
+use crate::dynamics::{jacobian, kinematics, DynData};
 use crate::model::RobotModel;
 use crate::scenario::{self, Law};
 use crate::sensor::Measurements;
@@ -88,6 +88,8 @@ pub struct Controller {
     qd6: Vector6<Real>,
     bias: [Real; 7],
     fric: [Real; 7],
+    updates: u64,
+    cond: Real,
     pub status: ControlStatus,
 }
 
@@ -131,6 +133,8 @@ impl Controller {
             qd6: Vector6::zeros(),
             bias: [0.0; 7],
             fric: [0.0; 7],
+            updates: 0,
+            cond: 1.0,
             status: ControlStatus::default(),
         }
     }
@@ -143,17 +147,21 @@ impl Controller {
     pub fn update(&mut self, m: &Measurements) -> &ControlStatus {
         let c = &self.cfg;
         let (q, qd) = (&m.q[..], &m.qd[..]);
-        // 1. model kinematics: eq. (11), (12)
-        let j7 = jacobian::frame_jacobian(&self.model, &mut self.data, q, self.seg_frame);
+        // 1. model terms in one pass (RNEA with q̈ = 0, CRBA, J, J̇q̇): eq. (9), (11), (12)
+        let jdqd = jacobian::all_terms(&self.model, &mut self.data, q, qd, self.seg_frame);
         let mut J = Matrix6::zeros();
+        let mut D6 = Matrix6::zeros();
         for r in 0..6 {
             for k in 0..6 {
-                J[(r, k)] = j7[(r, k + 1)];
+                J[(r, k)] = self.data.jacobian[(r, k + 1)];
+                D6[(r, k)] = self.data.mass_matrix[(r + 1, k + 1)];
             }
+        }
+        for k in 0..7 {
+            self.bias[k] = self.data.tau[k];
         }
         let x_wt = kinematics::frame_pose(&self.model, &self.data, self.seg_frame);
         let x_ws = kinematics::frame_pose(&self.model, &self.data, self.sensor_frame);
-        let jdqd = jacobian::frame_jdot_qdot(&self.model, &mut self.data, q, qd, self.seg_frame);
         for k in 0..6 {
             self.qd6[k] = qd[k + 1];
         }
@@ -266,10 +274,16 @@ impl Controller {
         let al = R_WC * a.fixed_rows::<3>(0);
         let ao = R_WC * a.fixed_rows::<3>(3);
         let a_W = Vector6::new(al.x, al.y, al.z, ao.x, ao.y, ao.z);
-        // 5. eq. (13), damped least squares near singularities
+        // 5. eq. (13), damped least squares near singularities (the condition number from
+        // an SVD every 10th update: J changes little in 10 ms, and the SVD is the costliest
+        // step of the update)
         let rhs = a_W - jdqd;
-        let sv = J.singular_values();
-        let cond = sv.max() / sv.min().max(1e-300);
+        if self.updates % 10 == 0 {
+            let sv = J.singular_values();
+            self.cond = sv.max() / sv.min().max(1e-300);
+        }
+        self.updates += 1;
+        let cond = self.cond;
         let damped = cond > c.cond_max;
         let u = if damped {
             let l2 = c.damping_lambda * c.damping_lambda;
@@ -279,15 +293,7 @@ impl Controller {
             J.lu().solve(&rhs).unwrap_or_else(Vector6::zeros)
         };
         // 6. eq. (9) with the model's D̂, Ĉq̇ + φ̂ (RNEA with q̈ = 0), F̂_v q̇, and -Jᵀ F
-        dynamics::bias(&self.model, &mut self.data, q, qd, &mut self.bias);
         self.model.friction(qd, &mut self.fric);
-        let dm = dynamics::crba::crba(&self.model, &mut self.data, q);
-        let mut D6 = Matrix6::zeros();
-        for r in 0..6 {
-            for k in 0..6 {
-                D6[(r, k)] = dm[(r + 1, k + 1)];
-            }
-        }
         let F_W = Vector6::new(f_W.x, f_W.y, f_W.z, t_T.x, t_T.y, t_T.z);
         let tau6 = D6 * u - J.transpose() * F_W;
         let mut saturated = false;

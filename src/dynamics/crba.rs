@@ -9,8 +9,13 @@ use nalgebra::DMatrix;
 /// `D(q)` (n x n, symmetric positive definite) into `data.mass_matrix`; also runs
 /// forward kinematics for `q`.
 pub fn crba<'a>(model: &RobotModel, data: &'a mut DynData, q: &[Real]) -> &'a DMatrix<Real> {
-    let n = model.nq();
     forward_kinematics(model, data, q);
+    crba_after_kinematics(model, data)
+}
+
+/// CRBA on the `x_parent` already in `data` (from [`forward_kinematics`] or RNEA).
+pub fn crba_after_kinematics<'a>(model: &RobotModel, data: &'a mut DynData) -> &'a DMatrix<Real> {
+    let n = model.nq();
     for b in 0..=n {
         data.ic[b] = data.inertia[b];
     }
@@ -42,7 +47,7 @@ pub fn crba<'a>(model: &RobotModel, data: &'a mut DynData, q: &[Real]) -> &'a DM
     // entries between joints on different branches are zero
     for i in 0..n {
         for j in 0..i {
-            if !is_ancestor(model, j, i) {
+            if !data.ancestor[j * n + i] {
                 data.mass_matrix[(i, j)] = 0.0;
                 data.mass_matrix[(j, i)] = 0.0;
             }

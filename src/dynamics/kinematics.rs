@@ -14,11 +14,11 @@ pub fn axis_angle(axis: &V3, angle: Real) -> M3 {
     M3::identity() + k * s + k * k * (1.0 - c)
 }
 
-/// `X_λ(i) i(q_i)`: the fixed placement of joint `i` times its motion.
+/// `X_λ(i) i(q_i)`: the fixed placement of joint `i` (`x_pj`, from [`DynData::x_pj`]) times
+/// its motion.
 #[inline]
-pub fn joint_xform(model: &RobotModel, i: usize, q: Real) -> Xform {
+pub fn joint_xform(model: &RobotModel, x_pj: &Xform, i: usize, q: Real) -> Xform {
     let j = &model.joints[i];
-    let x_pj = Xform::from_iso(&j.X_PJ);
     let x_j = match j.kind {
         JointKind::Revolute => Xform {
             rot: axis_angle(&j.axis, q),
@@ -38,7 +38,7 @@ pub fn forward_kinematics(model: &RobotModel, data: &mut DynData, q: &[Real]) {
     assert_eq!(q.len(), model.nq(), "q has the wrong length");
     data.x_world[0] = Xform::IDENTITY;
     for i in 0..model.nq() {
-        let x = joint_xform(model, i, q[i]);
+        let x = joint_xform(model, &data.x_pj[i], i, q[i]);
         data.x_parent[i] = x;
         data.x_world[i + 1] = data.x_world[model.joints[i].parent_body].compose(&x);
     }
@@ -47,5 +47,5 @@ pub fn forward_kinematics(model: &RobotModel, data: &mut DynData, q: &[Real]) {
 /// `X_W F` of frame `frame` after [`forward_kinematics`].
 pub fn frame_pose(model: &RobotModel, data: &DynData, frame: usize) -> Xform {
     let f = &model.frames[frame];
-    data.x_world[f.body].compose(&Xform::from_iso(&f.X_BF))
+    data.x_world[f.body].compose(&data.x_bf[frame])
 }

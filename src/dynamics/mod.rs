@@ -43,6 +43,12 @@ pub struct DynData {
     pub jacobian: DMatrix<Real>,
     /// Scratch: zero vector of size n.
     pub zeros: DVector<Real>,
+    /// The model's fixed placements as rotation matrices (converted once, not per call):
+    /// joint frames in their parent bodies, and every frame in its body.
+    pub x_pj: Vec<Xform>,
+    pub x_bf: Vec<Xform>,
+    /// `ancestor[a * n + b]`: joint `a` is on the path from the root to joint `b`.
+    pub ancestor: Vec<bool>,
 }
 
 impl DynData {
@@ -85,6 +91,19 @@ impl DynData {
             mass_matrix: DMatrix::zeros(n, n),
             jacobian: DMatrix::zeros(6, n),
             zeros: DVector::zeros(n),
+            x_pj: model
+                .joints
+                .iter()
+                .map(|j| Xform::from_iso(&j.X_PJ))
+                .collect(),
+            x_bf: model
+                .frames
+                .iter()
+                .map(|f| Xform::from_iso(&f.X_BF))
+                .collect(),
+            ancestor: (0..n * n)
+                .map(|k| crba::is_ancestor(model, k / n.max(1), k % n.max(1)))
+                .collect(),
         }
     }
 }

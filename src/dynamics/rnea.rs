@@ -31,7 +31,7 @@ pub fn rnea<'a>(
     for i in 0..n {
         let b = i + 1;
         let p = model.joints[i].parent_body;
-        let x = joint_xform(model, i, q[i]);
+        let x = joint_xform(model, &data.x_pj[i], i, q[i]);
         data.x_parent[i] = x;
         data.x_world[b] = data.x_world[p].compose(&x);
         let s = data.s[i];
