@@ -325,6 +325,17 @@ impl Environment {
         }
     }
 
+    /// Whether the engine's broad and narrow phase have `other` near the segment (contact
+    /// points within rapier's prediction distance, 2 cm, after the last step): only then
+    /// are the parry probes run (their GJK queries were 14% of a run's time).
+    fn near(&self, plant: &Plant, other: ColliderHandle) -> bool {
+        plant
+            .world
+            .narrow_phase
+            .contact_pair(self.segment_collider, other)
+            .is_some_and(|p| p.manifolds().iter().any(|m| !m.points.is_empty()))
+    }
+
     /// Penetration, outward normal (direction that pushes the segment out) and point of each
     /// leading-face sample point against the ring, for points inside the ring or within
     /// `max_dist` in front of its face. `f(point_W, delta, n_out_W)`; `delta > 0` inside.
@@ -341,6 +352,9 @@ impl Environment {
         max_dist: Real,
         mut f: impl FnMut(V3, Real, V3),
     ) {
+        if max_dist == Real::NEG_INFINITY {
+            return; // nothing near: see `near`
+        }
         let x_wr: Pose = *plant.world.bodies[self.ring_body].position();
         let n_r = n(x_wr.rotation * Vector::Y); // into the ring
         let p_r = n(x_wr.translation);
@@ -409,15 +423,25 @@ impl Environment {
         let mut cop = V3::zeros();
         let mut wsum = 0.0;
         let x_wt = X_WT;
-        self.ring_probe(plant, &x_wt, cutoff, |p, delta, n_out| {
-            if deepest.is_none_or(|(_, d, _)| delta > d) {
-                deepest = Some((p, delta, n_out));
-            }
-            if delta > 0.0 {
-                cop += p * delta;
-                wsum += delta;
-            }
-        });
+        let ring_near = self.near(plant, self.ring_collider);
+        self.ring_probe(
+            plant,
+            &x_wt,
+            if ring_near {
+                cutoff
+            } else {
+                Real::NEG_INFINITY
+            },
+            |p, delta, n_out| {
+                if deepest.is_none_or(|(_, d, _)| delta > d) {
+                    deepest = Some((p, delta, n_out));
+                }
+                if delta > 0.0 {
+                    cop += p * delta;
+                    wsum += delta;
+                }
+            },
+        );
         let mut ring = Accum::default();
         if let Some((p_deep, delta, n_out)) = deepest {
             let p = if wsum > 0.0 { cop / wsum } else { p_deep };
@@ -429,7 +453,11 @@ impl Environment {
         self.sources[0] = ring.finish();
         for (s, &k) in self.acting.clone().iter().enumerate() {
             let mut acc = Accum::default();
-            if let Some((delta, n_out, q)) = self.tip_probe(plant, &X_WT, k, cutoff) {
+            let tip_near = self.near(plant, self.tips[k].collider);
+            if let Some((delta, n_out, q)) = tip_near
+                .then(|| self.tip_probe(plant, &X_WT, k, cutoff))
+                .flatten()
+            {
                 let vt = n(plant.world.bodies[self.tips[k].body].linvel());
                 let vrel = self.segment_velocity_at(&twist, &q) - vt;
                 let fnorm = normal_force(a.law, &a.tips, delta, -vrel.dot(&n_out));
@@ -493,18 +521,28 @@ impl Environment {
         let X_WT = self.segment_pose(plant);
         let mut pen = 0.0_f64;
         let mut deepest = None;
-        self.ring_probe(plant, &X_WT, 0.0, |p, d, _| {
-            if d > pen {
-                pen = d;
-                deepest = Some(p);
-            }
-        });
+        let ring_near = self.near(plant, self.ring_collider);
+        self.ring_probe(
+            plant,
+            &X_WT,
+            if ring_near { 0.0 } else { Real::NEG_INFINITY },
+            |p, d, _| {
+                if d > pen {
+                    pen = d;
+                    deepest = Some(p);
+                }
+            },
+        );
         acc[0].depth = pen;
         if let Some(p) = deepest {
             acc[0].deepest = p;
         }
         for (s, &k) in self.acting.iter().enumerate() {
-            if let Some((d, _, q)) = self.tip_probe(plant, &X_WT, k, 0.0) {
+            let tip_near = self.near(plant, self.tips[k].collider);
+            if let Some((d, _, q)) = tip_near
+                .then(|| self.tip_probe(plant, &X_WT, k, 0.0))
+                .flatten()
+            {
                 acc[1 + s].depth = acc[1 + s].depth.max(d);
                 acc[1 + s].deepest = q;
             }
