@@ -26,8 +26,48 @@ fn line_col(text: &str, offset: usize) -> (usize, usize) {
     (line, col)
 }
 
+/// Levenshtein distance (for "did you mean").
+fn edit_distance(a: &str, b: &str) -> usize {
+    let b: Vec<char> = b.chars().collect();
+    let mut row: Vec<usize> = (0..=b.len()).collect();
+    for (i, ca) in a.chars().enumerate() {
+        let mut prev = row[0];
+        row[0] = i + 1;
+        for (j, cb) in b.iter().enumerate() {
+            let cur = row[j + 1];
+            row[j + 1] = (prev + (ca != *cb) as usize).min(row[j] + 1).min(cur + 1);
+            prev = cur;
+        }
+    }
+    row[b.len()]
+}
+
+/// Rewrites serde's "unknown field `x`, expected one of `a`, `b`, ..." into a one-line error
+/// with the nearest valid key.
+pub fn suggest_unknown(msg: &str) -> String {
+    let Some(rest) = msg.strip_prefix("unknown field `") else {
+        return msg.to_string();
+    };
+    let Some((field, tail)) = rest.split_once('`') else {
+        return msg.to_string();
+    };
+    let options: Vec<&str> = tail.split('`').skip(1).step_by(2).collect();
+    match options.iter().min_by_key(|o| edit_distance(field, o)) {
+        Some(best) if edit_distance(field, best) <= best.len().max(3) / 2 + 1 => {
+            format!(
+                "unknown key `{field}`: did you mean `{best}`? (valid here: {})",
+                options.join(", ")
+            )
+        }
+        _ if !options.is_empty() => {
+            format!("unknown key `{field}` (valid here: {})", options.join(", "))
+        }
+        _ => msg.to_string(),
+    }
+}
+
 fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> ScenarioError {
-    let msg = e.message().split_whitespace().collect::<Vec<_>>().join(" ");
+    let msg = suggest_unknown(&e.message().split_whitespace().collect::<Vec<_>>().join(" "));
     match e.span() {
         Some(s) => {
             let (l, c) = line_col(text, s.start);
@@ -75,10 +115,28 @@ pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenari
                         t.insert(p.to_string(), value.clone());
                     }
                     None => {
+                        let valid: Vec<&str> = t.keys().map(|k| k.as_str()).collect();
+                        let near = valid
+                            .iter()
+                            .min_by_key(|k| edit_distance(p, k))
+                            .filter(|k| edit_distance(p, k) <= k.len().max(3) / 2 + 1);
+                        let hint = near
+                            .map(|k| {
+                                format!(
+                                    ": did you mean `{}`?",
+                                    parts[..i]
+                                        .iter()
+                                        .chain([k])
+                                        .copied()
+                                        .collect::<Vec<_>>()
+                                        .join(".")
+                                )
+                            })
+                            .unwrap_or_default();
                         return Err(err(
                             file,
-                            format!("--set {key}: no such key in the scenario"),
-                        ))
+                            format!("--set {key}: no such key in the scenario{hint}"),
+                        ));
                     }
                 }
             } else {
