@@ -203,6 +203,33 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
             return e(k, v, "finite and > 0");
         }
     }
+    // physical ranges: beyond them the geometry degenerates in floating point (found by
+    // tests/fuzz_inputs.rs: w_m = 1e308 made an empty convex hull)
+    let bounded: [(&str, f64, f64); 12] = [
+        ("segment.r1_m", sc.segment.r1_m, 100.0),
+        ("segment.r2_m", sc.segment.r2_m, 100.0),
+        ("segment.w_m", sc.segment.w_m, 100.0),
+        ("segment.mass_kg", sc.segment.mass_kg, 1e6),
+        ("ring.width_m", sc.ring.width_m, 100.0),
+        ("ring.joint_gap_m", sc.ring.joint_gap_m, 1.0),
+        ("cylinders.tip_radius_m", sc.cylinders.tip_radius_m, 1.0),
+        ("cylinders.tip_mass_kg", sc.cylinders.tip_mass_kg, 1e5),
+        ("cylinders.start_gap_m", sc.cylinders.start_gap_m, 100.0),
+        ("cylinders.stroke_m", sc.cylinders.stroke_m, 100.0),
+        ("sim.t_end_s", sc.sim.t_end_s, 1e6),
+        ("sim.dt_s", sc.sim.dt_s, 1.0),
+    ];
+    for (k, v, hi) in bounded {
+        if !(v.abs() <= hi) {
+            return e(k, v, &format!("within ±{hi}"));
+        }
+    }
+    if sc.segment.pieces > 1000 {
+        return Err(err(
+            file,
+            format!("segment.pieces = {}: must be <= 1000", sc.segment.pieces),
+        ));
+    }
     if !(sc.segment.r2_m.is_finite() && sc.segment.r2_m > sc.segment.r1_m) {
         return e(
             "segment.r2_m",
