@@ -115,3 +115,76 @@ fn bad_batch_arguments_exit_2() {
         );
     }
 }
+
+/// Ctrl-C on a real batch process: what finished is kept as valid CSV, the summary says
+/// incomplete, exit 1; `--resume` runs only the rest, and the result equals an uninterrupted
+/// batch byte for byte.
+#[test]
+fn sigint_keeps_finished_runs_and_resume_completes_the_batch() {
+    let tmp = std::env::temp_dir().join(format!("erector-int-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&tmp);
+    let (cut, full) = (tmp.join("cut"), tmp.join("full"));
+    let args = |out: &Path| {
+        vec![
+            "montecarlo".to_string(),
+            "scenarios/paper.toml".into(),
+            "--runs".into(),
+            "6".into(),
+            "--jobs".into(),
+            "1".into(),
+            "--quiet".into(),
+            "--set".into(),
+            "sim.t_end_s=6".into(),
+            "--out".into(),
+            out.to_string_lossy().into_owned(),
+        ]
+    };
+    let mut child = Command::new(env!("CARGO_BIN_EXE_erector"))
+        .args(args(&cut))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .spawn()
+        .unwrap();
+    // one run of 6 s simulated takes 0.7-1.4 s here (2 cores shared with other tests):
+    // interrupt after a few; the batch of 6 would need at least 4 s
+    std::thread::sleep(std::time::Duration::from_millis(2500));
+    let st = Command::new("kill")
+        .args(["-INT", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(st.success());
+    let status = child.wait().unwrap();
+    assert_eq!(status.code(), Some(1), "an interrupted batch exits 1");
+    let csv = std::fs::read_to_string(cut.join("runs.csv")).unwrap();
+    let done = csv.lines().count() - 1;
+    // timing decides how many finished (0 on a very slow machine); never all of them
+    assert!(
+        done < 6,
+        "{done} runs kept: the interrupt came too late to test anything"
+    );
+    // every kept row is complete and parses
+    erector::batch::parse_runs_csv(&csv).unwrap();
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(cut.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["complete"], false);
+    assert_eq!(s["runs"], done);
+    // resume, then compare with an uninterrupted batch
+    let mut resume = args(&cut);
+    resume.push("--resume".into());
+    let o = erector(&resume.iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(
+        o.status.code() == Some(0) || o.status.code() == Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
+    let o = erector(&args(&full).iter().map(|s| s.as_str()).collect::<Vec<_>>());
+    assert!(o.status.code() == Some(0) || o.status.code() == Some(1));
+    assert_eq!(
+        std::fs::read(cut.join("runs.csv")).unwrap(),
+        std::fs::read(full.join("runs.csv")).unwrap()
+    );
+    assert_eq!(
+        std::fs::read(cut.join("summary.json")).unwrap(),
+        std::fs::read(full.join("summary.json")).unwrap()
+    );
+    let _ = std::fs::remove_dir_all(&tmp);
+}

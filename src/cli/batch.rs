@@ -39,6 +39,10 @@ pub struct MonteCarloArgs {
     /// Print the batch summary as JSON.
     #[arg(long)]
     pub json: bool,
+    /// Keep the runs already in DIR/runs.csv (same scenario, seed and run count) and run
+    /// only the missing ones.
+    #[arg(long)]
+    pub resume: bool,
 }
 
 #[derive(Args, Debug)]
@@ -70,10 +74,12 @@ fn write_atomic(path: &Path, text: &str) -> std::io::Result<()> {
     std::fs::rename(tmp, path)
 }
 
-/// Writes `runs.csv` and `summary.json` of the given rows (shard or whole batch).
-fn write_batch(out: &Path, csv: &str) -> anyhow::Result<serde_json::Value> {
+/// Writes `runs.csv` and `summary.json` of the given rows (shard or whole batch);
+/// `complete`: every run of the batch (or shard) is in it.
+fn write_batch(out: &Path, csv: &str, complete: bool) -> anyhow::Result<serde_json::Value> {
     let records = batch::parse_runs_csv(csv)?;
-    let summary = batch::batch_summary(&records);
+    let mut summary = batch::batch_summary(&records);
+    summary["complete"] = complete.into();
     write_atomic(&out.join("runs.csv"), csv)?;
     write_atomic(
         &out.join("summary.json"),
@@ -123,8 +129,48 @@ pub fn montecarlo(a: MonteCarloArgs) -> anyhow::Result<()> {
         }
     };
     let traces = a.traces.then(|| out.join("runs"));
+    let meta = serde_json::json!({
+        "scenario": sc.name, "scenario_hash": crate::scenario::scenario_hash(&sc),
+        "seed": seed, "runs": a.runs, "shard": shard.0, "of": shard.1,
+    });
+    // --resume: the rows already written by an earlier (interrupted) run of the same batch
+    let mut kept: Vec<(usize, String)> = Vec::new();
+    if a.resume && out.join("runs.csv").exists() {
+        let old: serde_json::Value = std::fs::read_to_string(out.join("batch.json"))
+            .ok()
+            .and_then(|t| serde_json::from_str(&t).ok())
+            .ok_or_else(|| InputError(format!("{}: --resume: no batch.json", out.display())))?;
+        for k in ["scenario_hash", "seed", "runs", "shard", "of"] {
+            if old[k] != meta[k] {
+                return Err(InputError(format!(
+                    "{}: --resume: {k} {} differs from this batch's {}",
+                    out.display(),
+                    old[k],
+                    meta[k]
+                ))
+                .into());
+            }
+        }
+        let text = std::fs::read_to_string(out.join("runs.csv"))?;
+        kept = text
+            .lines()
+            .skip(1)
+            .filter_map(|l| {
+                l.split(',')
+                    .next()
+                    .and_then(|s| s.parse().ok())
+                    .map(|i| (i, l.to_string()))
+            })
+            .collect();
+    }
+    let todo: Vec<usize> = indices
+        .iter()
+        .copied()
+        .filter(|i| !kept.iter().any(|(k, _)| k == i))
+        .collect();
+    crate::sim::install_interrupt_handler();
     let rows = batch::run_jobs(
-        &batch::montecarlo_jobs(&sc, seed, &indices),
+        &batch::montecarlo_jobs(&sc, seed, &todo),
         &urdf,
         jobs,
         traces.as_deref(),
@@ -133,11 +179,23 @@ pub fn montecarlo(a: MonteCarloArgs) -> anyhow::Result<()> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let summary = write_batch(&out, &batch::runs_csv(&rows, &[]))?;
-    let meta = serde_json::json!({
-        "scenario": sc.name, "scenario_hash": crate::scenario::scenario_hash(&sc),
-        "seed": seed, "runs": a.runs, "shard": shard.0, "of": shard.1,
-    });
+    // interrupted runs are dropped: runs.csv holds only runs that finished
+    let finished: Vec<batch::RunRow> = rows.into_iter().filter(|r| r.summary.complete).collect();
+    let fresh = batch::runs_csv(&finished, &[]);
+    let mut lines: Vec<(usize, String)> = fresh
+        .lines()
+        .skip(1)
+        .map(|l| (l.split(',').next().unwrap().parse().unwrap(), l.to_string()))
+        .collect();
+    lines.extend(kept);
+    lines.sort_by_key(|(i, _)| *i);
+    let mut csv = fresh.lines().next().unwrap_or_default().to_string() + "\n";
+    for (_, l) in &lines {
+        csv.push_str(l);
+        csv.push('\n');
+    }
+    let complete = lines.len() == indices.len();
+    let summary = write_batch(&out, &csv, complete)?;
     write_atomic(
         &out.join("batch.json"),
         &(serde_json::to_string_pretty(&meta)? + "\n"),
@@ -151,7 +209,7 @@ pub fn montecarlo(a: MonteCarloArgs) -> anyhow::Result<()> {
         println!(
             "{} Monte Carlo: {} runs (shard {}/{}), {} stable, {} passed; wrote {}/runs.csv and summary.json",
             sc.name,
-            rows.len(),
+            lines.len(),
             shard.0,
             shard.1,
             summary["stable"],
@@ -159,11 +217,20 @@ pub fn montecarlo(a: MonteCarloArgs) -> anyhow::Result<()> {
             out.display()
         );
     }
+    if !complete {
+        return Err(super::RunFailed(format!(
+            "interrupted: {} of {} runs finished and are in {}/runs.csv; rerun with --resume to finish",
+            lines.len(),
+            indices.len(),
+            out.display()
+        ))
+        .into());
+    }
     if summary["passed"] != summary["runs"] {
         return Err(super::RunFailed(format!(
             "{} of {} runs failed",
-            rows.len() - summary["passed"].as_u64().unwrap_or(0) as usize,
-            rows.len()
+            lines.len() - summary["passed"].as_u64().unwrap_or(0) as usize,
+            lines.len()
         ))
         .into());
     }
@@ -230,8 +297,9 @@ pub fn merge(a: MergeArgs) -> anyhow::Result<()> {
         csv.push('\n');
     }
     std::fs::create_dir_all(&a.out)?;
-    let summary = write_batch(&a.out, &csv)?;
     let mut m = meta.unwrap_or_default();
+    let expected_runs = m["runs"].as_u64().unwrap_or(0) as usize;
+    let summary = write_batch(&a.out, &csv, lines.len() == expected_runs)?;
     m["shard"] = 0.into();
     m["of"] = 1.into();
     write_atomic(
@@ -358,7 +426,11 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
     if let Some(b) = bar {
         b.finish_and_clear();
     }
-    let summary = write_batch(&out, &batch::runs_csv(&rows, &pts.keys))?;
+    let summary = write_batch(
+        &out,
+        &batch::runs_csv(&rows, &pts.keys),
+        rows.iter().all(|r| r.summary.complete),
+    )?;
     let meta = serde_json::json!({
         "kind": "sweep", "sweep": sw.name, "scenario_hash": format!("{:016x}", fnv(&std::fs::read_to_string(&a.sweep)?)),
         "seed": sw.seed, "runs": all.len(), "points": pts.points.len(), "runs_per_point": sw.runs_per_point,

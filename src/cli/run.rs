@@ -64,6 +64,7 @@ pub fn load(
 
 pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let sc = load(&a.scenario, &a.sets, a.seed, a.contact)?;
+    sim::install_interrupt_handler();
     let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
     let mut built = sim::build(&sc, &urdf).map_err(|e| InputError(e.to_string()))?;
     let out = a
@@ -104,6 +105,13 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(s)?);
     } else if !a.quiet {
         print_summary(s, &out);
+    }
+    if !s.complete {
+        return Err(super::RunFailed(format!(
+            "interrupted: {} (trace and summary of what ran are written)",
+            s.stop_reason.clone().unwrap_or_default()
+        ))
+        .into());
     }
     if !s.stable {
         return Err(super::RunFailed(format!(

@@ -127,6 +127,7 @@ pub fn run(
     let x_wt0 = b.env.segment_pose(&b.plant);
     let p_d = x_wt0.translation.vector;
     let mut stop: Option<String> = None;
+    let mut interrupted = false;
     let mut steps = 0;
     let mut tau = [0.0; 7];
     let mut est = (V3::zeros(), nalgebra::Matrix3::identity());
@@ -231,6 +232,10 @@ pub fn run(
         if step == n_steps {
             break;
         }
+        if step % every == 0 && super::interrupted() {
+            interrupted = true;
+            break;
+        }
         // health: NaN/inf and runaway speeds stop the run
         if let Some(k) =
             (1..7).find(|&k| !q[k].is_finite() || !qd[k].is_finite() || !tau[k].is_finite())
@@ -255,6 +260,12 @@ pub fn run(
     }
     progress(1.0);
     let stable = stop.is_none();
+    if interrupted {
+        stop = Some(format!(
+            "interrupted (Ctrl-C) at t = {:.3} s",
+            steps as Real * dt
+        ));
+    }
     let (fa, fg) = face_metrics(b);
     let x_wt = b.env.segment_pose(&b.plant);
     let n_r = b.env.ring.face_normal_W();
@@ -280,7 +291,7 @@ pub fn run(
         face_gap_final_m: fg,
         inplane_error_final_m: inplane(x_wt.translation.vector),
         stable,
-        pass: passes(stable, fa, fg),
+        pass: passes(stable, fa, fg) && !interrupted,
         steps,
         wall_s: wall.elapsed().as_secs_f64(),
         stop_reason: stop,
@@ -294,7 +305,7 @@ pub fn run(
         saturated_samples: metrics.saturated,
         ft_held_samples: metrics.ft_held,
         inplane_error_estimate_final_m: inplane(est.0),
-        complete: true,
+        complete: !interrupted,
     };
     Ok(RunResult { summary })
 }
