@@ -432,7 +432,7 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
         rows.iter().all(|r| r.summary.complete),
     )?;
     let meta = serde_json::json!({
-        "kind": "sweep", "sweep": sw.name, "scenario_hash": format!("{:016x}", fnv(&std::fs::read_to_string(&a.sweep)?)),
+        "kind": "sweep", "sweep": sw.name, "scenario_hash": format!("{:016x}", crate::scenario::fnv64(&std::fs::read_to_string(&a.sweep)?)),
         "seed": sw.seed, "runs": all.len(), "points": pts.points.len(), "runs_per_point": sw.runs_per_point,
         "params": pts.keys, "shard": shard.0, "of": shard.1,
     });
@@ -457,13 +457,4 @@ pub fn sweep(a: SweepArgs) -> anyhow::Result<()> {
         );
     }
     Ok(())
-}
-
-fn fnv(text: &str) -> u64 {
-    let mut h: u64 = 0xcbf2_9ce4_8422_2325;
-    for b in text.bytes() {
-        h ^= b as u64;
-        h = h.wrapping_mul(0x0000_0100_0000_01b3);
-    }
-    h
 }

@@ -256,13 +256,17 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     Ok(())
 }
 
-/// A stable hash of the scenario (FNV-1a 64 over its canonical TOML).
-pub fn scenario_hash(sc: &Scenario) -> String {
-    let text = toml::to_string(sc).unwrap_or_default();
+/// FNV-1a 64 of a text (stable across platforms and versions).
+pub fn fnv64(text: &str) -> u64 {
     let mut h: u64 = 0xcbf2_9ce4_8422_2325;
     for b in text.bytes() {
         h ^= b as u64;
         h = h.wrapping_mul(0x0000_0100_0000_01b3);
     }
-    format!("{h:016x}")
+    h
+}
+
+/// A stable hash of the scenario (FNV-1a 64 over its canonical TOML).
+pub fn scenario_hash(sc: &Scenario) -> String {
+    format!("{:016x}", fnv64(&toml::to_string(sc).unwrap_or_default()))
 }

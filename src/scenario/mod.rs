@@ -5,7 +5,9 @@
 //! DESIGN.md §2: W tunnel frame, C constraint frame (x radial, y thrust, z = x × y).
 mod load;
 
-pub use load::{apply_sets, load_scenario, parse_scenario, scenario_hash, validate, ScenarioError};
+pub use load::{
+    apply_sets, fnv64, load_scenario, parse_scenario, scenario_hash, validate, ScenarioError,
+};
 
 use crate::model::perturb::PerturbSpec;
 use crate::Real;
