@@ -127,6 +127,8 @@ pub fn run(
     let x_wt0 = b.env.segment_pose(&b.plant);
     let p_d = x_wt0.translation.vector;
     let mut stop: Option<String> = None;
+    // the sensor's URDF link, looked up once (not per sample)
+    let sensor_link = b.nominal.frames[b.sensor_frame].body_link(&b.nominal);
     let mut interrupted = false;
     let mut steps = 0;
     let mut tau = [0.0; 7];
@@ -137,9 +139,7 @@ pub fn run(
         if step % every == 0 {
             b.plant.q_into(&mut q);
             b.plant.qd_into(&mut qd);
-            let x_ws: nalgebra::Isometry3<Real> = b
-                .plant
-                .link_pose(b.nominal.frames[b.sensor_frame].body_link(&b.nominal));
+            let x_ws: nalgebra::Isometry3<Real> = b.plant.link_pose(sensor_link);
             let (f_w, t_w) = b.env.wrench_about(&x_ws.translation.vector);
             meas.t = t;
             enc.sample(&q, &qd, &mut meas.q, &mut meas.qd);
