@@ -3,13 +3,8 @@ use erector::batch::{run_seed, shard_indices};
 use std::path::Path;
 use std::process::Command;
 
-fn erector(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_erector"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
-}
+mod common;
+use common::erector;
 
 #[test]
 fn run_seeds_and_shards() {

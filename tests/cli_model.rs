@@ -1,13 +1,7 @@
 //! `erector model inspect|check`: shapes of the JSON a user reads, exit codes.
-use std::process::Command;
 
-fn erector(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_erector"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
-}
+mod common;
+use common::erector;
 
 #[test]
 fn inspect_json_has_every_term_with_its_shape() {

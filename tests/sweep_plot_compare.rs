@@ -1,14 +1,8 @@
 //! Sweep grammar, bad sweep files, compare and plot outputs.
 use erector::batch::sweep::{expand, SweepFile};
-use std::process::Command;
 
-fn erector(args: &[&str]) -> std::process::Output {
-    Command::new(env!("CARGO_BIN_EXE_erector"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap()
-}
+mod common;
+use common::erector;
 
 fn sweep(text: &str) -> Result<erector::batch::sweep::Points, String> {
     let s: SweepFile = toml::from_str(text).map_err(|e| e.to_string())?;

@@ -137,20 +137,15 @@ fn side_by_side(
 ) -> anyhow::Result<TraceDiff> {
     let mut re = BufReader::new(std::fs::File::open(e)?).lines();
     let mut ra = BufReader::new(std::fs::File::open(a)?).lines();
-    let he: Vec<String> = re
-        .next()
-        .transpose()?
-        .unwrap_or_default()
-        .split(',')
-        .map(String::from)
-        .collect();
-    let ha: Vec<String> = ra
-        .next()
-        .transpose()?
-        .unwrap_or_default()
-        .split(',')
-        .map(String::from)
-        .collect();
+    let header_of = |l: Option<std::io::Result<String>>| -> anyhow::Result<Vec<String>> {
+        Ok(l.transpose()?
+            .unwrap_or_default()
+            .split(',')
+            .map(String::from)
+            .collect())
+    };
+    let he = header_of(re.next())?;
+    let ha = header_of(ra.next())?;
     let mut w = BufWriter::new(std::fs::File::create(out.with_extension("csv.partial"))?);
     let mut header = vec!["t_s".to_string()];
     header.extend(he[1..].iter().map(|c| format!("engine_{c}")));

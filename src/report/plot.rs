@@ -443,21 +443,18 @@ pub fn sweep_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
     }
     let stem = dir.join("fig_passfail");
     let title = format!("pass/fail over {} and {}", keys[0], keys[1]);
-    for svg in [true, false] {
-        let draw_one = |root: DrawingArea<_, plotters::coord::Shift>| -> anyhow::Result<()> {
-            draw_map(root, &title, &keys, &cells)
-        };
-        if svg {
-            draw_one(SVGBackend::new(&stem.with_extension("svg"), (900, 700)).into_drawing_area())?;
-        } else {
-            draw_map(
-                BitMapBackend::new(&stem.with_extension("png"), (900, 700)).into_drawing_area(),
-                &title,
-                &keys,
-                &cells,
-            )?;
-        }
-    }
+    draw_map(
+        SVGBackend::new(&stem.with_extension("svg"), (900, 700)).into_drawing_area(),
+        &title,
+        &keys,
+        &cells,
+    )?;
+    draw_map(
+        BitMapBackend::new(&stem.with_extension("png"), (900, 700)).into_drawing_area(),
+        &title,
+        &keys,
+        &cells,
+    )?;
     Ok(vec!["fig_passfail".into()])
 }
 
