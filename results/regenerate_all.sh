@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates every committed result (about 3 minutes on 2 cores). Traces are not kept.
+# Regenerates every committed result (about 6 minutes on 2 cores). Traces are not kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -q
@@ -7,7 +7,8 @@ E=./target/release/erector
 bash results/paper/regenerate.sh
 $E run scenarios/paper.toml --quiet --plot --out results/paper || true
 $E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --out results/montecarlo || true
-$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --set controller.laws.rz=position --out results/montecarlo_pitch_position || true
+$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --set controller.dob_hz=0 --out results/montecarlo_paper_laws || true
+$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --set controller.dob_hz=0 --set controller.laws.rz=position --out results/montecarlo_pitch_position || true
 tmp=$(mktemp -d)
 $E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --traces --out "$tmp" || true
 $E plot "$tmp" && cp "$tmp"/fig12_montecarlo.* results/montecarlo/ && rm -rf "$tmp"

@@ -73,6 +73,7 @@ fn controller_update_does_not_allocate() {
             force_S: Vector3::new(0.0, 400.0, 0.0),
             torque_S: Vector3::new(50.0, 0.0, 0.0),
             valid: true,
+            saturated: false,
         },
         tips_W: vec![
             Vector3::new(0.47, -1.05, 2.38),

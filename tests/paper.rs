@@ -96,11 +96,16 @@ fn paper_analytic_perturbed() {
 }
 
 /// A 10% mass error leaves the feedback-linearized PD (P = 10) a gravity-induced static
-/// error on the radial axis; integral action on the position axes recovers it.
+/// error on the radial axis; integral action on the position axes recovers it (here on the
+/// paper's controller exactly, without the disturbance observer).
 #[test]
 fn position_integral_recovers_in_plane_precision() {
-    let without = run_paper(ContactMode::Engine, true, &[]);
-    let with = run_paper(ContactMode::Engine, true, &["controller.position_ki=2"]);
+    let without = run_paper(ContactMode::Engine, true, &["controller.dob_hz=0"]);
+    let with = run_paper(
+        ContactMode::Engine,
+        true,
+        &["controller.dob_hz=0", "controller.position_ki=2"],
+    );
     check(&with, "engine perturbed, position_ki = 2");
     assert!(
         without.inplane_error_final_m > 0.02,
@@ -111,5 +116,28 @@ fn position_integral_recovers_in_plane_precision() {
         with.inplane_error_final_m < 0.01,
         "with integral action: {}",
         with.inplane_error_final_m
+    );
+}
+
+/// Monte Carlo run 31 of seed 1 (results/montecarlo/README.md): with the paper's controller
+/// exactly, its 10% mass/inertia error makes the impedance-controlled pitch creep past the
+/// 5 mrad criterion; the 1 Hz disturbance observer of `paper.toml` holds it (measured 0.1
+/// mrad) and brings the alignment torque back to the nominal model's (~810 N m).
+#[test]
+fn disturbance_observer_holds_the_pitch_of_a_failing_draw() {
+    let seed = "seed=5410385231616394461";
+    let paper = run_paper(ContactMode::Engine, true, &[seed, "controller.dob_hz=0"]);
+    assert!(
+        paper.face_angle_final_rad > 0.005 && !paper.pass,
+        "this draw should fail with the paper's laws: {} rad",
+        paper.face_angle_final_rad
+    );
+    let dob = run_paper(ContactMode::Engine, true, &[seed]);
+    check(&dob, "run 31 with the observer");
+    // the criterion is 5 mrad; 1 mrad asks for a real hold, not a borderline pass
+    assert!(
+        dob.face_angle_final_rad < 0.001,
+        "observer: {} rad",
+        dob.face_angle_final_rad
     );
 }

@@ -9,26 +9,36 @@ fn ft_sensor_rotates_into_s_and_applies_bias_noise_lowpass_dropout() {
     let r = Rotation3::from_euler_angles(0.0, -std::f64::consts::FRAC_PI_2, 0.0);
     let f = Vector3::new(0.0, 500.0, 0.0);
     let t = Vector3::new(0.0, 0.0, 800.0);
-    let mut ideal = FtSensor::new(&scenario::Sensor::default(), 1);
-    let s = ideal.sample(&f, &t, &r, 1e-3);
+    let mut ideal = FtSensor::new(
+        &scenario::Sensor::default(),
+        &scenario::Faults::default(),
+        1,
+    );
+    let s = ideal.sample(0.0, &f, &t, &r, 1e-3);
     // exact: R_WS^T f
     assert!((s.force_S - r.inverse() * f).norm() < 1e-12 && s.valid);
     let mut cfg = scenario::Sensor {
         bias_force_n: [1.0, 2.0, 3.0],
         ..Default::default()
     };
-    let s = FtSensor::new(&cfg, 1).sample(&f, &t, &r, 1e-3);
+    let s = FtSensor::new(&cfg, &scenario::Faults::default(), 1).sample(0.0, &f, &t, &r, 1e-3);
     assert!((s.force_S - r.inverse() * f - Vector3::new(1.0, 2.0, 3.0)).norm() < 1e-12);
     // noise: seeded, reproducible, with the stated standard deviation (5% over 20000 draws)
     cfg = scenario::Sensor {
         noise_force_n: 2.0,
         ..Default::default()
     };
-    let (mut a, mut b) = (FtSensor::new(&cfg, 7), FtSensor::new(&cfg, 7));
+    let (mut a, mut b) = (
+        FtSensor::new(&cfg, &scenario::Faults::default(), 7),
+        FtSensor::new(&cfg, &scenario::Faults::default(), 7),
+    );
     let mut sum2 = 0.0;
     let n = 20000;
     for _ in 0..n {
-        let (x, y) = (a.sample(&f, &t, &r, 1e-3), b.sample(&f, &t, &r, 1e-3));
+        let (x, y) = (
+            a.sample(0.0, &f, &t, &r, 1e-3),
+            b.sample(0.0, &f, &t, &r, 1e-3),
+        );
         assert_eq!(x.force_S, y.force_S);
         sum2 += (x.force_S - r.inverse() * f).norm_squared() / 3.0;
     }
@@ -39,8 +49,9 @@ fn ft_sensor_rotates_into_s_and_applies_bias_noise_lowpass_dropout() {
         lowpass_hz: 10.0,
         ..Default::default()
     };
-    let mut lp = FtSensor::new(&cfg, 1);
+    let mut lp = FtSensor::new(&cfg, &scenario::Faults::default(), 1);
     lp.sample(
+        0.0,
         &Vector3::zeros(),
         &Vector3::zeros(),
         &Rotation3::identity(),
@@ -51,6 +62,7 @@ fn ft_sensor_rotates_into_s_and_applies_bias_noise_lowpass_dropout() {
     for _ in 0..tau_steps {
         y = lp
             .sample(
+                0.0,
                 &Vector3::new(1.0, 0.0, 0.0),
                 &Vector3::zeros(),
                 &Rotation3::identity(),
@@ -68,8 +80,10 @@ fn ft_sensor_rotates_into_s_and_applies_bias_noise_lowpass_dropout() {
         dropout_probability: 0.1,
         ..Default::default()
     };
-    let mut d = FtSensor::new(&cfg, 3);
-    let lost = (0..n).filter(|_| !d.sample(&f, &t, &r, 1e-3).valid).count();
+    let mut d = FtSensor::new(&cfg, &scenario::Faults::default(), 3);
+    let lost = (0..n)
+        .filter(|_| !d.sample(0.0, &f, &t, &r, 1e-3).valid)
+        .count();
     assert!((lost as f64 / n as f64 - 0.1).abs() < 0.02, "{lost}");
 }
 
@@ -79,9 +93,9 @@ fn encoders_quantize_and_keep_q0_exact() {
         quantization: 0.01,
         ..Default::default()
     };
-    let mut e = Encoders::new(&cfg, 1);
+    let mut e = Encoders::new(&cfg, &scenario::Faults::default(), 1);
     let (mut q, mut qd) = ([0.0; 7], [0.0; 7]);
-    e.sample(&[0.123; 7], &[0.5; 7], &mut q, &mut qd);
+    e.sample(0.0, &[0.123; 7], &[0.5; 7], &mut q, &mut qd);
     assert_eq!(q[0], 0.123);
     for k in 1..7 {
         assert!((q[k] - 0.12).abs() < 1e-12, "{}", q[k]);
@@ -100,7 +114,9 @@ fn diverging_run_keeps_trace_and_reports_unstable() {
             "scenarios/paper.toml",
             "--quiet",
             "--set",
-            "controller.force.p_f=5",
+            // 4000 × the paper's P_f: the contact loop runs away within 0.15 s of the tips
+            // touching (5, 1000 ×, now stays bounded: the contact release catches it)
+            "controller.force.p_f=20",
             "--set",
             "sim.t_end_s=7",
             "--out",

@@ -8,7 +8,9 @@ $E run scenarios/paper.toml --quiet || true                                   # 
 $E run scenarios/paper.toml --quiet --contact analytic --out results/paper/analytic || true
 $E run scenarios/paper.toml --quiet --set model_error.enabled=false --out results/paper/engine_nominal || true
 $E run scenarios/paper.toml --quiet --contact analytic --set model_error.enabled=false --out results/paper/analytic_nominal || true
-$E run scenarios/paper.toml --quiet --set controller.position_ki=2 --out results/paper/engine_position_ki2 || true
+$E run scenarios/paper.toml --quiet --set controller.dob_hz=0 --out results/paper/engine_paper_laws || true
+$E run scenarios/paper.toml --quiet --contact analytic --set controller.dob_hz=0 --out results/paper/analytic_paper_laws || true
+$E run scenarios/paper.toml --quiet --set controller.dob_hz=0 --set controller.position_ki=2 --out results/paper/engine_position_ki2 || true
 # ring-face stiffness sensitivity (both contact modes, perturbed model)
 for ke in 2.5e5 5e5 1e6 2e6 5e6; do
   $E run scenarios/paper.toml --quiet --set ring.mount_stiffness_n_m=$ke --out results/paper/ke/engine_$ke || true

@@ -125,6 +125,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
             force_S: Vector3::new(0.0, 500.0, 0.0),
             torque_S: Vector3::new(800.0, 0.0, 0.0),
             valid: true,
+            saturated: false,
         },
         tips_W: tips,
     };

@@ -61,8 +61,10 @@ pub struct ControlStatus {
     pub wrench_C: [Real; 6],
     /// Resolved acceleration in C.
     pub a_C: [Real; 6],
-    /// Whether the F/T reading was held from an earlier sample.
+    /// Whether the F/T reading was held from an earlier sample (lost, frozen or saturated).
     pub ft_held: bool,
+    /// Whether the controller has fallen back to position control (F/T timeout).
+    pub ft_fallback: bool,
 }
 
 pub struct Controller {
@@ -78,12 +80,28 @@ pub struct Controller {
     // states
     force_int: Vector6<Real>,
     pos_int: Vector6<Real>,
+    // task-space disturbance observer (W, [linear; angular])
+    dob: Vector6<Real>,
+    prev_twist: Option<Vector6<Real>>,
+    prev_a_cmd: Vector6<Real>,
     x_rel: Vector6<Real>,
     engaged: bool,
     prev_c: Option<V3>,
     trigger: Option<Real>,
     last_f: V3,
     last_t: V3,
+    // F/T supervision: the previous raw reading (frozen test), suspect readings in a row,
+    // and the update at which the fallback to position control began
+    prev_raw: Option<(V3, V3)>,
+    ft_bad_run: u64,
+    // contact supervision: samples in a row with the raw C.y force below the selection
+    // threshold while engaged, and the release (update at which it began, latched for an
+    // F/T fallback) during which S fades out and the force/impedance laws' outputs are held
+    below_run: u64,
+    contact_run: u64,
+    hold_spell: bool,
+    release: Option<(u64, bool)>,
+    a_f_last: Vector6<Real>,
     // scratch
     qd6: Vector6<Real>,
     bias: [Real; 7],
@@ -91,6 +109,14 @@ pub struct Controller {
     updates: u64,
     cond: Real,
     pub status: ControlStatus,
+}
+
+/// The controller state a release resets.
+struct Supervision<'a> {
+    release: &'a mut Option<(u64, bool)>,
+    p_d: &'a mut Option<(V3, UnitQuaternion<Real>)>,
+    pos_int: &'a mut Vector6<Real>,
+    updates: u64,
 }
 
 fn quat_err(q_d: &UnitQuaternion<Real>, q: &UnitQuaternion<Real>) -> V3 {
@@ -124,12 +150,22 @@ impl Controller {
             p_d: None,
             force_int: Vector6::zeros(),
             pos_int: Vector6::zeros(),
+            dob: Vector6::zeros(),
+            prev_twist: None,
+            prev_a_cmd: Vector6::zeros(),
             x_rel: Vector6::zeros(),
             engaged: false,
             prev_c: None,
             trigger: None,
             last_f: V3::zeros(),
             last_t: V3::zeros(),
+            prev_raw: None,
+            ft_bad_run: 0,
+            below_run: 0,
+            contact_run: 0,
+            hold_spell: false,
+            release: None,
+            a_f_last: Vector6::zeros(),
             qd6: Vector6::zeros(),
             bias: [0.0; 7],
             fric: [0.0; 7],
@@ -137,6 +173,14 @@ impl Controller {
             cond: 1.0,
             status: ControlStatus::default(),
         }
+    }
+
+    /// Starts a release: hold the pose the segment has now (bumpless) on every axis, fade
+    /// S out; `latched` (F/T fallback) keeps position control for the rest of the run.
+    fn begin_release(s: &mut Supervision, p_T: V3, q_T: UnitQuaternion<Real>, latched: bool) {
+        *s.release = Some((s.updates, latched));
+        *s.p_d = Some((p_T, q_T));
+        *s.pos_int = Vector6::zeros();
     }
 
     pub fn model(&self) -> &RobotModel {
@@ -172,18 +216,40 @@ impl Controller {
         );
         let p_T = x_wt.pos;
         let q_T = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x_wt.rot));
-        let (p_d, q_d) = *self.p_d.get_or_insert((p_T, q_T));
-        // 2. the sensed wrench (hold the last good sample when a reading is lost)
-        let held = !m.ft.valid
-            || !m
-                .ft
-                .force_S
-                .iter()
-                .chain(m.ft.torque_S.iter())
-                .all(|v| v.is_finite());
-        if !held {
-            self.last_f = m.ft.force_S;
-            self.last_t = m.ft.torque_S;
+        // 2. the sensed wrench, supervised: a lost (NaN), frozen (bit-identical to the last
+        // reading and non-zero: a live sensor's noise and the contact's motion never repeat
+        // to the bit, while free motion reads exactly 0) or saturated reading is replaced by
+        // the last good one; `ft_timeout_s` of them in a row start the position fallback
+        let (f_raw, t_raw) = (m.ft.force_S, m.ft.torque_S);
+        let finite = f_raw.iter().chain(t_raw.iter()).all(|v| v.is_finite());
+        let frozen = finite
+            && self.prev_raw == Some((f_raw, t_raw))
+            && f_raw.iter().chain(t_raw.iter()).any(|v| *v != 0.0);
+        if finite {
+            self.prev_raw = Some((f_raw, t_raw));
+        }
+        let held = !m.ft.valid || !finite || frozen || m.ft.saturated;
+        if held {
+            self.ft_bad_run += 1;
+        } else {
+            self.ft_bad_run = 0;
+            self.last_f = f_raw;
+            self.last_t = t_raw;
+        }
+        if !matches!(self.release, Some((_, true)))
+            && self.ft_bad_run as Real * self.dt >= c.ft_timeout_s - 1e-12
+        {
+            Self::begin_release(
+                &mut Supervision {
+                    release: &mut self.release,
+                    p_d: &mut self.p_d,
+                    pos_int: &mut self.pos_int,
+                    updates: self.updates,
+                },
+                p_T,
+                q_T,
+                true,
+            );
         }
         let f_W = x_ws.rot * self.last_f;
         let t_T = x_ws.rot * self.last_t + (x_ws.pos - p_T).cross(&f_W);
@@ -196,6 +262,66 @@ impl Controller {
         self.prev_c = Some(p_C);
         let rc = R_WC.transpose();
         let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_T).iter()).copied());
+        // contact lost (the raw C.y force inside eq. (16)'s dead band (f_ref2, f_ref1) for
+        // `contact_loss_s`, longer than the tips' bounces on first contact): release
+        let lost =
+            self.engaged && !held && F_C[1] < c.selection.f_ref1_n && F_C[1] > c.selection.f_ref2_n;
+        if lost {
+            if self.below_run == 0 {
+                // a loss after a settled contact (10 × contact_loss_s without one) holds
+                // the laws' outputs from before it; the bounces of a first contact do not
+                self.hold_spell =
+                    self.contact_run as Real * self.dt >= 10.0 * c.contact_loss_s - 1e-12;
+            }
+            self.below_run += 1;
+            self.contact_run = 0;
+        } else {
+            self.below_run = 0;
+            self.contact_run = if self.engaged {
+                self.contact_run + 1
+            } else {
+                0
+            };
+        }
+        if self.release.is_none() && self.below_run as Real * self.dt >= c.contact_loss_s - 1e-12 {
+            Self::begin_release(
+                &mut Supervision {
+                    release: &mut self.release,
+                    p_d: &mut self.p_d,
+                    pos_int: &mut self.pos_int,
+                    updates: self.updates,
+                },
+                p_T,
+                q_T,
+                false,
+            );
+        }
+        let (p_d, q_d) = *self.p_d.get_or_insert((p_T, q_T));
+        // the release's gain on S: 1 → 0 along a half cosine over its ramp; once a contact
+        // release is complete the selection starts afresh (a new contact engages again)
+        let release_gain = match self.release {
+            None => 1.0,
+            Some((k0, latched)) => {
+                let ramp = if latched {
+                    c.ft_fallback_ramp_s
+                } else {
+                    c.release_ramp_s
+                };
+                let r = (self.updates - k0) as Real * self.dt / ramp.max(1e-12);
+                if r >= 1.0 && !latched {
+                    self.release = None;
+                    self.engaged = false;
+                    self.trigger = Some(0.0);
+                    self.force_int = Vector6::zeros();
+                }
+                0.5 * (1.0 + (std::f64::consts::PI * r.min(1.0)).cos())
+            }
+        };
+        // after a settled contact is lost, and while released, the force and impedance
+        // laws' outputs are held at their values from before the loss (their reaction to a
+        // vanished force, eq. 23: P_f · 500 N = 2.5 m/s², would be a step) and faded out
+        // with S
+        let hold_laws = self.release.is_some() || (lost && self.hold_spell);
         let h = -F_C; // the paper's f: segment on environment
                       // errors in C: position/orientation (absolute, towards the start pose) and relative
                       // velocity with respect to the moving C for the force law
@@ -214,12 +340,13 @@ impl Controller {
             _ => F_C[1],
         };
         self.trigger = Some(f_trig);
-        let s_y = selection(
-            f_trig,
-            c.selection.f_ref1_n,
-            c.selection.f_ref2_n,
-            c.selection.alpha_per_n,
-        );
+        let s_y = release_gain
+            * selection(
+                f_trig,
+                c.selection.f_ref1_n,
+                c.selection.f_ref2_n,
+                c.selection.alpha_per_n,
+            );
         if s_y > 0.0 && !self.engaged {
             self.engaged = true;
             self.x_rel = Vector6::zeros();
@@ -249,6 +376,7 @@ impl Controller {
             };
             s_diag[i] = s_i;
             let a_f = match self.laws[i] {
+                _ if hold_laws => self.a_f_last[i],
                 Law::Position => 0.0,
                 Law::Force => {
                     // eq. (23): x_c = P_fp⁻¹(P_f(f_d - f) + P_I ∫(f_d - f)); eq. (22)
@@ -268,12 +396,27 @@ impl Controller {
                     (di * (-vel[i]) + pi * e[i] - h[i]) / mi
                 }
             };
+            if !hold_laws {
+                self.a_f_last[i] = a_f;
+            }
             a[i] = (1.0 - s_i) * a_p + s_i * a_f;
         }
         // back to W: a_W = diag(R_WC, R_WC) a_C
         let al = R_WC * a.fixed_rows::<3>(0);
         let ao = R_WC * a.fixed_rows::<3>(3);
-        let a_W = Vector6::new(al.x, al.y, al.z, ao.x, ao.y, ao.z);
+        let mut a_W = Vector6::new(al.x, al.y, al.z, ao.x, ao.y, ao.z);
+        // optional disturbance observer (not in the paper): the model predicts ẍ = a_cmd, so
+        // (ẋ_k - ẋ_{k-1})/T - a_cmd,k-1 is the residual of eq. (9) on the mismatched model
+        if c.dob_hz > 0.0 {
+            if let Some(prev) = self.prev_twist {
+                let beta = 1.0 - (-std::f64::consts::TAU * c.dob_hz * self.dt).exp();
+                let r = (twist - prev) / self.dt - self.prev_a_cmd;
+                self.dob += (r - self.dob) * beta;
+            }
+            self.prev_twist = Some(twist);
+            a_W -= self.dob;
+            self.prev_a_cmd = a_W;
+        }
         // 5. eq. (13), damped least squares near singularities (the condition number from
         // an SVD every 10th update: J changes little in 10 ms, and the SVD is the costliest
         // step of the update)
@@ -304,7 +447,11 @@ impl Controller {
             if t.abs() > j.effort {
                 saturated = true;
             }
-            tau[k + 1] = t.clamp(-j.effort, j.effort);
+            tau[k + 1] = if c.saturate_efforts {
+                t.clamp(-j.effort, j.effort)
+            } else {
+                t
+            };
         }
         self.status = ControlStatus {
             tau,
@@ -317,6 +464,7 @@ impl Controller {
             wrench_C: [F_C[0], F_C[1], F_C[2], F_C[3], F_C[4], F_C[5]],
             a_C: [a[0], a[1], a[2], a[3], a[4], a[5]],
             ft_held: held,
+            ft_fallback: matches!(self.release, Some((_, true))),
         };
         &self.status
     }

@@ -97,6 +97,7 @@ pub struct Environment {
     /// Leading-face sample points in T (compound vertices on y = +w/2).
     face_points_T: Vec<V3>,
     cyl: crate::scenario::Cylinders,
+    faults: crate::scenario::Faults,
     /// Per-source reports of the last step: `[ring, acting tips...]`.
     pub sources: Vec<ContactSource>,
 }
@@ -267,6 +268,7 @@ impl Environment {
             acting,
             face_points_T,
             cyl: sc.cylinders.clone(),
+            faults: sc.faults.clone(),
             sources,
         }
     }
@@ -300,17 +302,36 @@ impl Environment {
     /// stroke at `t + dt` (the motor spring acts at the end of the step), except that the
     /// relief valve stops the flow, so the target never leads the tip by more than one
     /// step's advance plus `force_limit / stiffness`.
+    ///
+    /// Faults: a retreating tip's target runs back at the fault's speed from its last
+    /// target; a stuck valve keeps the target ahead of the tip in position and speed, so
+    /// that its motor sits at the force limit whatever the schedule.
     pub fn command_cylinders(&mut self, plant: &mut Plant, t: Real) {
         let dt = plant.world.params.dt;
         let sched = scene::stroke_command(&self.cyl, t + dt);
         let moving = t + dt > self.cyl.start_s && sched < self.cyl.stroke_m;
         let v_cmd = if moving { self.cyl.speed_m_s } else { 0.0 };
         let lead = self.cyl.force_limit_n / self.cyl.stiffness_n_m + v_cmd * dt;
-        for k in &self.acting {
-            let tip = &mut self.tips[*k];
+        for a in 0..self.acting.len() {
+            let (retreat, stuck) = (self.tip_retreats(a, t), self.tip_stuck(a, t));
+            let tip = &mut self.tips[self.acting[a]];
             let y = plant.world.bodies[tip.body].translation().y;
             let stroke = y - tip.cylinder.p0_W.y;
-            let cmd = sched.min(stroke + lead);
+            let (cmd, v_cmd) = if retreat {
+                let v = self.faults.tip_retreat.speed_m_s;
+                ((tip.stroke_cmd_m - v * dt).max(0.0), -v)
+            } else if stuck {
+                // no flow control: rapier's motor is a soft velocity constraint, so a target
+                // speed 1 m/s above the tip's (20 kN for a 20 kg tip in one step) keeps
+                // its impulse at the force limit
+                let v_tip = plant.world.bodies[tip.body].linvel().y;
+                (
+                    stroke + 2.0 * self.cyl.force_limit_n / self.cyl.stiffness_n_m,
+                    v_tip + 1.0,
+                )
+            } else {
+                (sched.min(stroke + lead), v_cmd)
+            };
             tip.stroke_cmd_m = cmd;
             if let Some(j) = tip.joint {
                 let joint = plant.world.impulse_joints.get_mut(j, false).unwrap();
@@ -323,6 +344,18 @@ impl Environment {
                 );
             }
         }
+    }
+
+    /// Whether acting tip `a` (an index into `acting`) is retreating at time `t` (fault).
+    pub fn tip_retreats(&self, a: usize, t: Real) -> bool {
+        let f = &self.faults.tip_retreat;
+        f.enabled && t >= f.t_s && (f.tips.is_empty() || f.tips.contains(&a))
+    }
+
+    /// Whether acting tip `a`'s valve is stuck open at time `t` (fault).
+    pub fn tip_stuck(&self, a: usize, t: Real) -> bool {
+        let f = &self.faults.tip_stuck;
+        f.enabled && t >= f.t_s && (f.tips.is_empty() || f.tips.contains(&a))
     }
 
     /// Whether the engine's broad and narrow phase have `other` near the segment (contact

@@ -44,6 +44,9 @@ pub struct Summary {
     /// The controller estimate's in-plane error at the end (its own belief).
     pub inplane_error_estimate_final_m: Real,
     pub complete: bool,
+    /// When the controller fell back to position control on an F/T timeout, if it did.
+    #[serde(default)]
+    pub t_ft_fallback_s: Option<Real>,
 }
 
 /// Streaming accumulator of the §8 metrics.
@@ -63,6 +66,7 @@ pub struct Metrics {
     pub damped: usize,
     pub saturated: usize,
     pub ft_held: usize,
+    pub t_fallback: Option<Real>,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -73,7 +77,11 @@ struct Welford {
 }
 
 impl Welford {
+    /// Adds a sample; lost ones (NaN) are skipped.
     fn push(&mut self, x: Real) {
+        if !x.is_finite() {
+            return;
+        }
         self.n += 1;
         let d = x - self.mean;
         self.mean += d / self.n as Real;
@@ -102,6 +110,7 @@ pub struct Sample<'a> {
     pub damped: bool,
     pub saturated: bool,
     pub ft_held: bool,
+    pub ft_fallback: bool,
     /// Truth: face angle to the ring (rad).
     pub face_angle: Real,
 }
@@ -146,6 +155,9 @@ impl Metrics {
         self.damped += s.damped as usize;
         self.saturated += s.saturated as usize;
         self.ft_held += s.ft_held as usize;
+        if s.ft_fallback && self.t_fallback.is_none() {
+            self.t_fallback = Some(s.t);
+        }
     }
 
     pub fn force_y_mean(&self) -> Option<Real> {

@@ -88,12 +88,14 @@ pub fn parse_scenario(text: &str, file: &Path) -> Result<Scenario, ScenarioError
 pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| err(path, format!("cannot read the file: {e}")))?;
-    let sc: Scenario = toml::from_str(&text).map_err(|e| toml_error(&text, path, &e))?;
-    if sets.is_empty() {
+    let mut sc: Scenario = toml::from_str(&text).map_err(|e| toml_error(&text, path, &e))?;
+    if !sets.is_empty() {
+        sc = apply_sets(&sc, sets, path)?;
+    } else {
         validate(&sc, path)?;
-        return Ok(sc);
     }
-    apply_sets(&sc, sets, path)
+    sc.file = path.into();
+    Ok(sc)
 }
 
 /// Applies overrides to a scenario.
@@ -243,6 +245,19 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     if sc.segment.pieces == 0 {
         return Err(err(file, "segment.pieces = 0: must be >= 1"));
     }
+    let c = &sc.controller;
+    if !(c.dob_hz.is_finite() && c.dob_hz >= 0.0 && c.dob_hz <= c.rate_hz / 20.0) {
+        return e(
+            "controller.dob_hz",
+            c.dob_hz,
+            &format!(
+                "in [0, controller.rate_hz / 20 = {}] (an observer must be slower than the loop)",
+                c.rate_hz / 20.0
+            ),
+        );
+    }
+    validate_gains(sc, file)?;
+    validate_sensing_and_faults(sc, file)?;
     let ratio = 1.0 / (sc.controller.rate_hz * sc.sim.dt_s);
     if ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6 {
         return Err(err(
@@ -250,6 +265,139 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
             format!(
                 "controller.rate_hz = {}: the controller period must be a whole multiple of sim.dt_s = {}",
                 sc.controller.rate_hz, sc.sim.dt_s
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The second-order loops `ẍ = -d ẋ - p x` of the laws, closed once per controller period
+/// `T` by the semi-implicit step: stable iff `p > 0` (`p >= 0` for an impedance, which may
+/// be a pure damper), `0 < d T < 2` and `p T² + 2 d T < 4` (Jury's test on the step's
+/// matrix; trace `2 - pT² - dT`, determinant `1 - dT`). Impedances are checked per unit
+/// mass (`d/M`, `p/M`).
+fn validate_gains(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
+    let c = &sc.controller;
+    let t = 1.0 / c.rate_hz;
+    let (g, f, i) = (&c.position, &c.force, &c.impedance);
+    let loops: [(&str, f64, f64, f64, bool); 7] = [
+        ("position.p_l/d_l", g.p_l, g.d_l, 1.0, false),
+        ("position.p_o/d_o", g.p_o, g.d_o, 1.0, false),
+        ("force.p_fp/d_f", f.p_fp, f.d_f, 1.0, false),
+        ("impedance.p_li/d_li/m_li", i.p_li, i.d_li, i.m_li, true),
+        ("impedance.p_oi/d_oi/m_oi", i.p_oi, i.d_oi, i.m_oi, true),
+        ("force.p_f", f.p_f, 1.0, 1.0, true),
+        ("force.p_i", f.p_i, 1.0, 1.0, true),
+    ];
+    for (k, p, d, m, may_be_zero) in loops {
+        if !(p.is_finite() && d.is_finite() && m.is_finite()) || m <= 0.0 {
+            return Err(err(
+                file,
+                format!("controller.{k} = {p}/{d}/{m}: gains must be finite, masses > 0"),
+            ));
+        }
+        if k.starts_with("force.p_") {
+            if p < 0.0 {
+                return Err(err(file, format!("controller.{k} = {p}: must be >= 0")));
+            }
+            continue;
+        }
+        let (p, d) = (p / m, d / m);
+        let ok = (if may_be_zero { p >= 0.0 } else { p > 0.0 })
+            && d * t > 0.0
+            && d * t < 2.0
+            && p * t * t + 2.0 * d * t < 4.0;
+        if !ok {
+            return Err(err(
+                file,
+                format!(
+                    "controller.{k}: p = {p}, d = {d} (per unit mass) make the loop unstable at T = {t} s: needs p {} 0, 0 < d·T < 2 and p·T² + 2·d·T < 4",
+                    if may_be_zero { ">=" } else { ">" }
+                ),
+            ));
+        }
+    }
+    Ok(())
+}
+
+fn validate_sensing_and_faults(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
+    let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
+    let (s, en, c, f) = (&sc.sensor, &sc.encoder, &sc.controller, &sc.faults);
+    let nonneg: [(&str, f64); 11] = [
+        ("sensor.noise_force_n", s.noise_force_n),
+        ("sensor.noise_torque_nm", s.noise_torque_nm),
+        ("sensor.lowpass_hz", s.lowpass_hz),
+        ("sensor.range_force_n", s.range_force_n),
+        ("sensor.range_torque_nm", s.range_torque_nm),
+        ("encoder.quantization", en.quantization),
+        ("encoder.noise_q", en.noise_q),
+        ("encoder.noise_qd", en.noise_qd),
+        ("controller.ft_fallback_ramp_s", c.ft_fallback_ramp_s),
+        ("faults.ft_dropout.start_s", f.ft_dropout.start_s),
+        ("faults.ft_bias_step.t_s", f.ft_bias_step.t_s),
+    ];
+    for (k, v) in nonneg {
+        if !(v.is_finite() && v >= 0.0) {
+            return e(k, v, "finite and >= 0");
+        }
+    }
+    let more: [(&str, f64); 3] = [
+        ("faults.tip_retreat.t_s", f.tip_retreat.t_s),
+        ("faults.tip_stuck.t_s", f.tip_stuck.t_s),
+        ("faults.encoder_glitch.start_s", f.encoder_glitch.start_s),
+    ];
+    for (k, v) in more {
+        if !(v.is_finite() && v >= 0.0) {
+            return e(k, v, "finite and >= 0");
+        }
+    }
+    let positive: [(&str, f64); 6] = [
+        ("controller.ft_timeout_s", c.ft_timeout_s),
+        ("controller.contact_loss_s", c.contact_loss_s),
+        ("controller.release_ramp_s", c.release_ramp_s),
+        ("faults.ft_dropout.duration_s", f.ft_dropout.duration_s),
+        ("faults.tip_retreat.speed_m_s", f.tip_retreat.speed_m_s),
+        (
+            "faults.encoder_glitch.duration_s",
+            f.encoder_glitch.duration_s,
+        ),
+    ];
+    for (k, v) in positive {
+        if !(v.is_finite() && v > 0.0) {
+            return e(k, v, "finite and > 0");
+        }
+    }
+    if !(0.0..=1.0).contains(&s.dropout_probability) {
+        return e(
+            "sensor.dropout_probability",
+            s.dropout_probability,
+            "in [0, 1]",
+        );
+    }
+    let finite3 = [
+        ("sensor.bias_force_n", s.bias_force_n),
+        ("sensor.bias_torque_nm", s.bias_torque_nm),
+        ("faults.ft_bias_step.force_n", f.ft_bias_step.force_n),
+        ("faults.ft_bias_step.torque_nm", f.ft_bias_step.torque_nm),
+    ];
+    for (k, v) in finite3 {
+        if let Some(x) = v.iter().find(|x| !x.is_finite()) {
+            return e(k, *x, "finite");
+        }
+    }
+    if !f.encoder_glitch.offset.is_finite() {
+        return e(
+            "faults.encoder_glitch.offset",
+            f.encoder_glitch.offset,
+            "finite",
+        );
+    }
+    if !(1..=6).contains(&f.encoder_glitch.joint) {
+        return Err(err(
+            file,
+            format!(
+                "faults.encoder_glitch.joint = {}: must be 1..6 (q0 is locked, its encoder unused)",
+                f.encoder_glitch.joint
             ),
         ));
     }

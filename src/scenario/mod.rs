@@ -49,6 +49,12 @@ pub struct Scenario {
     pub encoder: Encoder,
     #[serde(default)]
     pub controller: Controller,
+    /// Injected faults (issue 7); all off by default.
+    #[serde(default)]
+    pub faults: Faults,
+    /// The file the scenario was read from (for messages; not part of the scenario).
+    #[serde(skip)]
+    pub file: std::path::PathBuf,
 }
 
 fn default_urdf() -> String {
@@ -340,6 +346,10 @@ pub struct Sensor {
     pub lowpass_hz: Real,
     /// Probability per sample that a reading is lost (NaN).
     pub dropout_probability: Real,
+    /// Measuring range per axis (N, N m): the transducer clips beyond it and flags the
+    /// sample saturated; 0 = unlimited.
+    pub range_force_n: Real,
+    pub range_torque_nm: Real,
 }
 
 impl Default for Sensor {
@@ -351,6 +361,8 @@ impl Default for Sensor {
             bias_torque_nm: [0.0; 3],
             lowpass_hz: 0.0,
             dropout_probability: 0.0,
+            range_force_n: 0.0,
+            range_torque_nm: 0.0,
         }
     }
 }
@@ -392,6 +404,30 @@ pub struct Controller {
     pub damping_lambda: Real,
     /// Integral action on the position-controlled axes (1/s^3 per m); 0 = off (paper).
     pub position_ki: Real,
+    /// Bandwidth (Hz) of a task-space disturbance observer that learns the residual of the
+    /// feedback linearization (eq. 9 on the mismatched model: measured segment acceleration
+    /// minus the commanded one, low-passed) and subtracts it from the commanded
+    /// acceleration; 0 = off (the paper). Not in the paper: see results/montecarlo/README.md.
+    pub dob_hz: Real,
+    /// F/T supervision: a reading that is lost (NaN), frozen (bit-identical and non-zero,
+    /// which a live sensor never is) or saturated is replaced by the last good one and
+    /// flagged; after `ft_timeout_s` of such readings in a row the controller falls back to
+    /// position control, holding the pose it has then, with S ramped to 0 over
+    /// `ft_fallback_ramp_s` (latched for the rest of the run).
+    pub ft_timeout_s: Real,
+    pub ft_fallback_ramp_s: Real,
+    /// Contact supervision: a raw C.y force inside the dead band of eq. (16),
+    /// (`selection.f_ref2_n`, `selection.f_ref1_n`), for `contact_loss_s`
+    /// in a row while engaged (longer than the tips' bounces on first contact, up to 30 ms
+    /// in the paper run) releases the contact: the pose at that moment is held, the force
+    /// and impedance laws' outputs are frozen and S fades to 0 over `release_ramp_s`, after
+    /// which the selection's filter restarts from 0 (a new contact engages smoothly). When
+    /// the lost contact had lasted 10 × `contact_loss_s`, the laws' outputs are frozen from
+    /// the first lost sample on (no reaction to the vanished force).
+    pub contact_loss_s: Real,
+    pub release_ramp_s: Real,
+    /// Clamp joint efforts to the URDF `<limit effort>` (flagged either way).
+    pub saturate_efforts: bool,
 }
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -524,6 +560,12 @@ impl Default for Controller {
             cond_max: 100.0,
             damping_lambda: 0.05,
             position_ki: 0.0,
+            dob_hz: 0.0,
+            ft_timeout_s: 0.05,
+            ft_fallback_ramp_s: 0.5,
+            contact_loss_s: 0.05,
+            release_ramp_s: 0.5,
+            saturate_efforts: true,
         }
     }
 }
@@ -543,4 +585,140 @@ impl Scenario {
     pub fn default_named(name: &str) -> Scenario {
         toml::from_str(&format!("name = {:?}", name)).expect("defaults deserialize")
     }
+}
+
+/// Faults injected into a run (issue 7), each off unless `enabled`. Times are sim times (s);
+/// tips are indices into the acting cylinders (0 = the first acting one; an empty list
+/// means all of them).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
+#[serde(deny_unknown_fields, default)]
+pub struct Faults {
+    pub ft_dropout: FtDropout,
+    pub ft_bias_step: FtBiasStep,
+    pub tip_retreat: TipRetreat,
+    pub tip_stuck: TipStuck,
+    pub encoder_glitch: EncoderGlitch,
+}
+
+/// How a dropped-out F/T sensor reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum DropoutKind {
+    /// Lost samples (NaN, flagged invalid by the interface).
+    #[default]
+    Nan,
+    /// The last reading repeats unchanged (a hung interface: looks valid).
+    Frozen,
+}
+
+/// The F/T sensor stops reading from `start_s` for `duration_s`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FtDropout {
+    pub enabled: bool,
+    pub start_s: Real,
+    pub duration_s: Real,
+    pub kind: DropoutKind,
+}
+impl Default for FtDropout {
+    fn default() -> Self {
+        FtDropout {
+            enabled: false,
+            start_s: 9.0,
+            duration_s: 0.02,
+            kind: DropoutKind::Nan,
+        }
+    }
+}
+
+/// The F/T bias jumps at `t_s` by the given amounts (in S), e.g. a temperature step.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct FtBiasStep {
+    pub enabled: bool,
+    pub t_s: Real,
+    pub force_n: [Real; 3],
+    pub torque_nm: [Real; 3],
+}
+impl Default for FtBiasStep {
+    fn default() -> Self {
+        FtBiasStep {
+            enabled: false,
+            t_s: 9.0,
+            force_n: [0.0; 3],
+            torque_nm: [0.0; 3],
+        }
+    }
+}
+
+/// From `t_s` the tips retract at `speed_m_s` (contact is lost; slower than the force law
+/// can follow, about 0.13 m/s here, the segment chases them and contact is regained).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TipRetreat {
+    pub enabled: bool,
+    pub t_s: Real,
+    pub speed_m_s: Real,
+    pub tips: Vec<usize>,
+}
+impl Default for TipRetreat {
+    fn default() -> Self {
+        TipRetreat {
+            enabled: false,
+            t_s: 6.0,
+            speed_m_s: 0.5,
+            tips: Vec::new(),
+        }
+    }
+}
+
+/// From `t_s` the tips' valves stick open: each pushes at its force limit whatever the
+/// schedule, following the segment.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct TipStuck {
+    pub enabled: bool,
+    pub t_s: Real,
+    pub tips: Vec<usize>,
+}
+impl Default for TipStuck {
+    fn default() -> Self {
+        TipStuck {
+            enabled: false,
+            t_s: 6.0,
+            tips: vec![0],
+        }
+    }
+}
+
+/// Encoder `joint` (1..6) reads `offset` (rad or m) off for `duration_s` from `start_s`.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct EncoderGlitch {
+    pub enabled: bool,
+    pub joint: usize,
+    pub start_s: Real,
+    pub duration_s: Real,
+    pub offset: Real,
+}
+impl Default for EncoderGlitch {
+    fn default() -> Self {
+        EncoderGlitch {
+            enabled: false,
+            joint: 2,
+            start_s: 9.5,
+            duration_s: 0.005,
+            offset: 0.01,
+        }
+    }
+}
+
+/// Bits of the trace's `faults` column (which injected faults are active at a sample).
+pub mod fault_bits {
+    pub const FT_DROPOUT: u32 = 1;
+    pub const FT_SATURATED: u32 = 2;
+    pub const FT_BIAS_STEP: u32 = 4;
+    pub const TIP_RETREAT: u32 = 8;
+    pub const TIP_STUCK: u32 = 16;
+    pub const ENCODER_GLITCH: u32 = 32;
 }

@@ -49,6 +49,18 @@ pub fn trace_header(n_tips: usize) -> Vec<String> {
     for a in ["x", "y", "z", "rx", "ry", "rz"] {
         h.push(format!("S_{a}"));
     }
+    // the controller's resolved acceleration in C (m/s², rad/s²): its laws' output,
+    // before the feedback linearization adds the model terms and -Jᵀ F
+    for a in [
+        "x_m_s2",
+        "y_m_s2",
+        "z_m_s2",
+        "rx_rad_s2",
+        "ry_rad_s2",
+        "rz_rad_s2",
+    ] {
+        h.push(format!("a_C_{a}"));
+    }
     for c in [
         "cond",
         "damped",
@@ -56,6 +68,8 @@ pub fn trace_header(n_tips: usize) -> Vec<String> {
         "ft_held",
         "face_angle_rad",
         "face_gap_m",
+        "ft_fallback",
+        "faults",
     ] {
         h.push(c.into());
     }
@@ -88,6 +102,33 @@ pub fn face_metrics(b: &Built) -> (Real, Real) {
     (angle, gap)
 }
 
+/// The trace's `faults` column: which injected faults act at time `t`
+/// ([`crate::scenario::fault_bits`]).
+fn fault_bits(b: &Built, ft: &FtSensor, enc: &Encoders, meas: &Measurements, t: Real) -> u32 {
+    use crate::scenario::fault_bits::*;
+    let mut bits = 0;
+    if ft.dropout_active(t) {
+        bits |= FT_DROPOUT;
+    }
+    if meas.ft.saturated {
+        bits |= FT_SATURATED;
+    }
+    if ft.bias_step_active(t) {
+        bits |= FT_BIAS_STEP;
+    }
+    let n = b.env.acting.len();
+    if (0..n).any(|a| b.env.tip_retreats(a, t)) {
+        bits |= TIP_RETREAT;
+    }
+    if (0..n).any(|a| b.env.tip_stuck(a, t)) {
+        bits |= TIP_STUCK;
+    }
+    if enc.glitch_active(t) {
+        bits |= ENCODER_GLITCH;
+    }
+    bits
+}
+
 /// Runs the scenario to its end (or until it diverges), streaming the trace.
 pub fn run(
     b: &mut Built,
@@ -106,8 +147,8 @@ pub fn run(
         b.segment_frame,
         b.sensor_frame,
     );
-    let mut ft = FtSensor::new(&sc.sensor, sc.seed);
-    let mut enc = Encoders::new(&sc.encoder, sc.seed);
+    let mut ft = FtSensor::new(&sc.sensor, &sc.faults, sc.seed);
+    let mut enc = Encoders::new(&sc.encoder, &sc.faults, sc.seed);
     let n_tips = b.env.acting.len();
     let mut meas = Measurements {
         t: 0.0,
@@ -117,6 +158,7 @@ pub fn run(
             force_S: V3::zeros(),
             torque_S: V3::zeros(),
             valid: true,
+            saturated: false,
         },
         tips_W: vec![V3::zeros(); n_tips],
     };
@@ -142,8 +184,8 @@ pub fn run(
             let x_ws: nalgebra::Isometry3<Real> = b.plant.link_pose(sensor_link);
             let (f_w, t_w) = b.env.wrench_about(&x_ws.translation.vector);
             meas.t = t;
-            enc.sample(&q, &qd, &mut meas.q, &mut meas.qd);
-            meas.ft = ft.sample(&f_w, &t_w, &x_ws.rotation.to_rotation_matrix(), dt_ctrl);
+            enc.sample(t, &q, &qd, &mut meas.q, &mut meas.qd);
+            meas.ft = ft.sample(t, &f_w, &t_w, &x_ws.rotation.to_rotation_matrix(), dt_ctrl);
             for (s, k) in b.env.acting.iter().enumerate() {
                 meas.tips_W[s] = b.env.tip_position(&b.plant, *k);
             }
@@ -176,6 +218,7 @@ pub fn run(
                 damped: st.damped,
                 saturated: st.saturated,
                 ft_held: st.ft_held,
+                ft_fallback: st.ft_fallback,
                 face_angle: fa,
             });
             if let Some(w) = trace.as_deref_mut() {
@@ -208,6 +251,7 @@ pub fn run(
                     row.push(tip.cylinder_force_n);
                 }
                 row.extend_from_slice(&st.s);
+                row.extend_from_slice(&st.a_C);
                 row.extend_from_slice(&[
                     st.cond,
                     st.damped as u8 as Real,
@@ -215,6 +259,8 @@ pub fn run(
                     st.ft_held as u8 as Real,
                     fa,
                     fg,
+                    st.ft_fallback as u8 as Real,
+                    fault_bits(b, &ft, &enc, &meas, t) as Real,
                 ]);
                 let mode = if ring_f > 1.0 {
                     "ring"
@@ -306,6 +352,7 @@ pub fn run(
         ft_held_samples: metrics.ft_held,
         inplane_error_estimate_final_m: inplane(est.0),
         complete: !interrupted,
+        t_ft_fallback_s: metrics.t_fallback,
     };
     Ok(RunResult { summary })
 }

@@ -19,6 +19,13 @@ pub enum SetupError {
         key: &'static str,
         link: String,
     },
+    #[error("{file}: faults.{key}.tips: index {index} is not an acting cylinder ({n} act on the segment: 0..{last})", last = n.saturating_sub(1))]
+    FaultTip {
+        file: PathBuf,
+        key: &'static str,
+        index: usize,
+        n: usize,
+    },
     #[error("{file}: the robot must have 7 movable joints (q0..q6) for the erector controller, it has {n}")]
     JointCount { file: PathBuf, n: usize },
 }
@@ -99,6 +106,28 @@ pub fn build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
     q.extend_from_slice(&sc.robot.q_start);
     plant.set_state(&q, &[0.0; 7]);
     let env = Environment::build(&mut plant, sc, seg_link);
+    let n = env.acting.len();
+    for (key, on, tips) in [
+        (
+            "tip_retreat",
+            sc.faults.tip_retreat.enabled,
+            &sc.faults.tip_retreat.tips,
+        ),
+        (
+            "tip_stuck",
+            sc.faults.tip_stuck.enabled,
+            &sc.faults.tip_stuck.tips,
+        ),
+    ] {
+        if let Some(&index) = tips.iter().find(|&&i| on && i >= n) {
+            return Err(SetupError::FaultTip {
+                file: sc.file.clone(),
+                key,
+                index,
+                n,
+            });
+        }
+    }
     let segment_frame = nominal.frame_id(&sc.robot.segment_link)?;
     let sensor_frame = nominal.frame_id(&sc.robot.sensor_link)?;
     Ok(Built {
