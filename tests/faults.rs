@@ -303,3 +303,16 @@ fn effort_saturation_is_flagged_and_optional() {
     );
     assert!(peak(&free) > 30000.0, "unclamped peak {}", peak(&free));
 }
+
+/// The singularity guard: with `controller.cond_max` below the path's condition number
+/// (5.4), every sample uses the damped least-squares inverse (λ = 0.05) and is flagged;
+/// λ² = 0.0025 against squared singular values of order 0.1-1 changes little, so the
+/// placement still passes.
+#[test]
+fn damped_inverse_is_flagged() {
+    let r = run("damped", &["controller.cond_max=5.0", "sim.t_end_s=11.5"]);
+    let n = r.rows.len() as f64;
+    assert_eq!(r.f("damped_samples"), Some(n));
+    assert!(r.rows.iter().all(|x| x["damped"] == 1.0));
+    assert!(r.f("face_angle_final_rad").unwrap() < 0.005);
+}

@@ -39,7 +39,7 @@ fn bad_scenarios_give_one_clear_line_and_exit_2() {
         (
             "[sim]\ndt_s = \"fast\"\n",
             vec![],
-            "line 4, column 8: invalid type: string \"fast\", expected f64",
+            "line 4, column 8: sim.dt_s: invalid type: string \"fast\", expected f64",
         ),
         ("[sim\ndt_s = 1\n", vec![], "line 3"),
         (
@@ -80,7 +80,7 @@ fn bad_scenarios_give_one_clear_line_and_exit_2() {
         (
             "",
             vec!["sim.dt_s=abc"],
-            "--set: invalid type: string \"abc\", expected f64",
+            "--set sim.dt_s=abc: invalid type: string \"abc\", expected f64",
         ),
         ("", vec!["contact=sideways"], "unknown variant `sideways`"),
     ] {

@@ -50,6 +50,12 @@ pub enum UrdfIssue {
         lower: f64,
         upper: f64,
     },
+    #[error("joint '{joint}': {what} limit {value} must be >= 0 (0 or absent = unlimited)")]
+    NegativeLimit {
+        joint: String,
+        what: &'static str,
+        value: f64,
+    },
     #[error("joint '{joint}': {what} {value} is not finite")]
     NonFinite {
         joint: String,

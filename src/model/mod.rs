@@ -299,6 +299,15 @@ impl RobotDescription {
                     }));
                 }
             }
+            for (what, v) in [("effort", j.limit.effort), ("velocity", j.limit.velocity)] {
+                if !(v >= 0.0) {
+                    return Err(e(UrdfIssue::NegativeLimit {
+                        joint: j.name.clone(),
+                        what,
+                        value: v,
+                    }));
+                }
+            }
             let effort = if j.limit.effort > 0.0 {
                 j.limit.effort
             } else {

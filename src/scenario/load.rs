@@ -71,10 +71,36 @@ fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> ScenarioError {
     match e.span() {
         Some(s) => {
             let (l, c) = line_col(text, s.start);
-            err(file, format!("line {l}, column {c}: {msg}"))
+            match key_at(text, l) {
+                Some(k) if !msg.contains(&format!("`{}`", k.rsplit('.').next().unwrap_or(""))) => {
+                    err(file, format!("line {l}, column {c}: {k}: {msg}"))
+                }
+                _ => err(file, format!("line {l}, column {c}: {msg}")),
+            }
         }
         None => err(file, msg),
     }
+}
+
+/// The dotted key assigned on line `line` (1-based) of a TOML text: the last `[table]`
+/// header above it and the name left of `=`; None when the line assigns nothing.
+fn key_at(text: &str, line: usize) -> Option<String> {
+    let lines: Vec<&str> = text.lines().collect();
+    let here = lines.get(line.checked_sub(1)?)?;
+    let (name, _) = here.split_once('=')?;
+    let name = name.trim();
+    if name.is_empty() || name.starts_with('[') || name.starts_with('#') {
+        return None;
+    }
+    let table = lines[..line - 1].iter().rev().find_map(|l| {
+        let t = l.trim();
+        (t.starts_with('[') && t.ends_with(']'))
+            .then(|| t.trim_matches(|c| c == '[' || c == ']').trim())
+    });
+    Some(match table {
+        Some(t) if !t.is_empty() => format!("{t}.{name}"),
+        _ => name.to_string(),
+    })
 }
 
 /// Parses scenario text (no overrides).
@@ -112,7 +138,19 @@ pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenari
         for (i, p) in parts.iter().enumerate() {
             if i + 1 == parts.len() {
                 match t.get_mut(*p) {
-                    Some(slot) => *slot = value.clone(),
+                    Some(slot) => {
+                        // the value must fit its key: checked here so that the message
+                        // names the --set that is wrong
+                        let old = std::mem::replace(slot, value.clone());
+                        let probe = toml::to_string(&table)
+                            .ok()
+                            .map(|text| toml::from_str::<Scenario>(&text));
+                        if let Some(Err(e)) = probe {
+                            return Err(err(file, format!("--set {s}: {}", e.message())));
+                        }
+                        let _ = old;
+                        break;
+                    }
                     None if option_key(key) => {
                         t.insert(p.to_string(), value.clone());
                     }
@@ -155,9 +193,10 @@ pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenari
         }
     }
     let text = toml::to_string(&table).map_err(|e| err(file, e.to_string()))?;
-    let out: Scenario =
+    let mut out: Scenario =
         toml::from_str(&text).map_err(|e| err(file, format!("--set: {}", e.message())))?;
     validate(&out, file)?;
+    out.file = file.into();
     Ok(out)
 }
 

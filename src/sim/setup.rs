@@ -13,9 +13,10 @@ use std::path::{Path, PathBuf};
 pub enum SetupError {
     #[error(transparent)]
     Model(#[from] ModelError),
-    #[error("{file}: robot.{key}: link '{link}' is not in the URDF")]
+    #[error("{file}: robot.{key}: link '{link}' is not in the URDF ({urdf})")]
     MissingLink {
         file: PathBuf,
+        urdf: PathBuf,
         key: &'static str,
         link: String,
     },
@@ -60,7 +61,8 @@ pub fn build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
             .iter()
             .position(|l| l.name == name)
             .ok_or_else(|| SetupError::MissingLink {
-                file: urdf_path.into(),
+                file: sc.file.clone(),
+                urdf: urdf_path.into(),
                 key,
                 link: name.into(),
             })
