@@ -24,6 +24,12 @@ pub struct BenchArgs {
     /// Runs per Monte Carlo throughput measurement.
     #[arg(long, default_value_t = 4)]
     pub mc_runs: usize,
+    /// Scenario overrides, as for `run` (e.g. --set sim.solver_iterations=1).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Only the full loop (the paper run, both contact modes): for configuration tables.
+    #[arg(long)]
+    pub loop_only: bool,
 }
 
 /// Median and 10th/90th percentile of per-call times (µs).
@@ -71,6 +77,14 @@ pub struct Bench {
     pub plant_step_analytic: Stat,
     pub loop_us_per_sim_ms_engine: f64,
     pub loop_us_per_sim_ms_analytic: f64,
+    /// Of the loop's time, the part inside the engine's own step (`world.step()`), in the
+    /// same run: the loop's overhead is `loop / engine`.
+    pub engine_us_per_sim_ms_engine: f64,
+    pub engine_us_per_sim_ms_analytic: f64,
+    pub loop_over_engine_engine: f64,
+    pub loop_over_engine_analytic: f64,
+    /// The engine-mode loop with its trace streamed to a file (as `erector run` does).
+    pub loop_us_per_sim_ms_engine_with_trace: f64,
     pub paper_wall_s_engine: f64,
     pub paper_realtime_factor_engine: f64,
     pub montecarlo_runs_per_s_jobs1: f64,
@@ -79,7 +93,7 @@ pub struct Bench {
 }
 
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
-    let sc = load(&a.scenario, &[], None, None)?;
+    let sc = load(&a.scenario, &a.sets, None, None)?;
     let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
     let b = sim::build(&sc, &urdf).map_err(|e| super::InputError(e.to_string()))?;
     let m = b.controller_model.clone();
@@ -141,18 +155,53 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     };
     let pse = step_t(ContactMode::Engine)?;
     let psa = step_t(ContactMode::Analytic)?;
-    // whole paper run, no trace
-    let whole = |mode: ContactMode| -> anyhow::Result<(f64, usize)> {
-        let mut s = sc.clone();
-        s.contact = mode;
-        let mut bb = sim::build(&s, &urdf).map_err(|e| super::InputError(e.to_string()))?;
-        let t = Instant::now();
-        let r = sim::run::run(&mut bb, None, |_| {})?;
-        Ok((t.elapsed().as_secs_f64(), r.summary.steps))
+    // whole paper run (the best of three: the VM's neighbours only ever add time), without
+    // and with its trace; the engine's own share measured inside the same run
+    let whole = |mode: ContactMode, traced: bool| -> anyhow::Result<(f64, f64, usize)> {
+        let mut best = (f64::INFINITY, 0.0, 0);
+        for _ in 0..3 {
+            let mut s = sc.clone();
+            s.contact = mode;
+            let mut bb = sim::build(&s, &urdf).map_err(|e| super::InputError(e.to_string()))?;
+            let tmp =
+                std::env::temp_dir().join(format!("erector-bench-{}.csv", std::process::id()));
+            let mut tw = if traced {
+                Some(crate::trace::TraceWriter::create(
+                    &tmp,
+                    &sim::run::trace_header(bb.env.acting.len()),
+                )?)
+            } else {
+                None
+            };
+            let t = Instant::now();
+            let r = sim::run::run(&mut bb, tw.as_mut(), |_| {})?;
+            if let Some(w) = tw {
+                w.finish()?;
+            }
+            let wall = t.elapsed().as_secs_f64();
+            let _ = std::fs::remove_file(&tmp);
+            if wall < best.0 {
+                best = (wall, bb.engine_time.as_secs_f64(), r.summary.steps);
+            }
+        }
+        Ok(best)
     };
-    let (we, ne) = whole(ContactMode::Engine)?;
-    let (wa, na) = whole(ContactMode::Analytic)?;
+    let (we, ee, ne) = whole(ContactMode::Engine, false)?;
+    let (wa, ea, na) = whole(ContactMode::Analytic, false)?;
+    let (wt, _, nt) = whole(ContactMode::Engine, true)?;
     let sim_ms = |n: usize| n as f64 * sc.sim.dt_s * 1e3;
+    if a.loop_only {
+        let v = serde_json::json!({
+            "loop_us_per_sim_ms_engine": we * 1e6 / sim_ms(ne),
+            "engine_us_per_sim_ms_engine": ee * 1e6 / sim_ms(ne),
+            "loop_us_per_sim_ms_analytic": wa * 1e6 / sim_ms(na),
+            "engine_us_per_sim_ms_analytic": ea * 1e6 / sim_ms(na),
+            "loop_us_per_sim_ms_engine_with_trace": wt * 1e6 / sim_ms(nt),
+            "paper_wall_s_engine": we,
+        });
+        println!("{}", serde_json::to_string_pretty(&v)?);
+        return Ok(());
+    }
     let cores = std::thread::available_parallelism()
         .map(|n| n.get())
         .unwrap_or(1);
@@ -183,6 +232,11 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         plant_step_analytic: psa,
         loop_us_per_sim_ms_engine: we * 1e6 / sim_ms(ne),
         loop_us_per_sim_ms_analytic: wa * 1e6 / sim_ms(na),
+        engine_us_per_sim_ms_engine: ee * 1e6 / sim_ms(ne),
+        engine_us_per_sim_ms_analytic: ea * 1e6 / sim_ms(na),
+        loop_over_engine_engine: we / ee,
+        loop_over_engine_analytic: wa / ea,
+        loop_us_per_sim_ms_engine_with_trace: wt * 1e6 / sim_ms(nt),
         paper_wall_s_engine: we,
         paper_realtime_factor_engine: sim_ms(ne) / 1e3 / we,
         montecarlo_runs_per_s_jobs1: mc1,
@@ -209,8 +263,17 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         s("plant step, engine", &bench.plant_step_engine);
         s("plant step, analytic", &bench.plant_step_analytic);
         println!(
-            "  full loop: {:.1} µs per simulated ms (engine), {:.1} (analytic)",
-            bench.loop_us_per_sim_ms_engine, bench.loop_us_per_sim_ms_analytic
+            "  full loop: {:.1} µs per simulated ms (engine; {:.1} with the trace), {:.1} (analytic)",
+            bench.loop_us_per_sim_ms_engine,
+            bench.loop_us_per_sim_ms_engine_with_trace,
+            bench.loop_us_per_sim_ms_analytic
+        );
+        println!(
+            "  of which inside world.step(): {:.1} (engine, loop/engine {:.2}x), {:.1} (analytic, {:.2}x)",
+            bench.engine_us_per_sim_ms_engine,
+            bench.loop_over_engine_engine,
+            bench.engine_us_per_sim_ms_analytic,
+            bench.loop_over_engine_analytic
         );
         println!(
             "  paper scenario: {:.2} s wall, real-time factor {:.1}",

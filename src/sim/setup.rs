@@ -44,6 +44,9 @@ pub struct Built {
     /// Frame ids (in both models) of the segment T and the sensor S.
     pub segment_frame: usize,
     pub sensor_frame: usize,
+    /// Wall time spent inside the engine's own step (`world.step()`), for the benchmark's
+    /// loop-overhead figure (not an output of the simulation).
+    pub engine_time: std::time::Duration,
 }
 
 /// Seed of the controller-model perturbation of a run with seed `seed`.
@@ -141,6 +144,7 @@ pub fn build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
         env,
         segment_frame,
         sensor_frame,
+        engine_time: std::time::Duration::ZERO,
     })
 }
 
@@ -164,7 +168,9 @@ impl Built {
         if self.env.mode == crate::scenario::ContactMode::Analytic {
             self.env.apply_analytic(&mut self.plant);
         }
+        let t0 = std::time::Instant::now();
         self.plant.world.step();
+        self.engine_time += t0.elapsed();
         if self.env.mode == crate::scenario::ContactMode::Engine {
             self.env.read_engine_contacts(&self.plant);
         }

@@ -1,0 +1,99 @@
+//! Criterion benches of the kernels `erector bench` times (issue 6): the controller model's
+//! terms, the controller update, the bare engine step and a slice of the full loop.
+//! `cargo bench --bench kernels`; the figures in results/bench.md come from `erector bench`.
+use criterion::{criterion_group, criterion_main, Criterion};
+use erector::control::Controller;
+use erector::dynamics::{self, crba::crba, jacobian, DynData};
+use erector::scenario::load_scenario;
+use erector::sensor::{FtReading, Measurements};
+use erector::sim;
+use nalgebra::Vector3;
+use std::hint::black_box;
+
+fn paper() -> (erector::scenario::Scenario, std::path::PathBuf) {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
+    let sc = load_scenario(path.as_ref(), &[]).expect("paper scenario");
+    let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
+    (sc, urdf)
+}
+
+fn kernels(c: &mut Criterion) {
+    let (sc, urdf) = paper();
+    let b = sim::build(&sc, &urdf).expect("build");
+    let m = b.controller_model.clone();
+    let seg = b.segment_frame;
+    let mut d = DynData::new(&m);
+    let q = [0.0, 0.05, -0.05, 0.1, 0.01, -0.01, 0.02];
+    let qd = [0.0, 0.01, -0.01, 0.05, 0.001, 0.002, 0.01];
+    let mut out = [0.0; 7];
+    c.bench_function("crba D(q)", |bch| {
+        bch.iter(|| black_box(crba(&m, &mut d, black_box(&q))[(0, 0)]))
+    });
+    c.bench_function("rnea C(q,qd)qd + phi(q)", |bch| {
+        bch.iter(|| {
+            dynamics::bias(&m, &mut d, black_box(&q), &qd, &mut out);
+            black_box(out[1])
+        })
+    });
+    c.bench_function("jacobian J(q)", |bch| {
+        bch.iter(|| black_box(jacobian::frame_jacobian(&m, &mut d, black_box(&q), seg)[(0, 1)]))
+    });
+    c.bench_function("jdot_qdot", |bch| {
+        bch.iter(|| black_box(jacobian::frame_jdot_qdot(&m, &mut d, black_box(&q), &qd, seg)[0]))
+    });
+    c.bench_function("all model terms, one pass", |bch| {
+        bch.iter(|| black_box(jacobian::all_terms(&m, &mut d, black_box(&q), &qd, seg)[0]))
+    });
+    let mut ctrl = Controller::new(m.clone(), &sc.controller, seg, b.sensor_frame);
+    let tips: Vec<Vector3<f64>> = b
+        .env
+        .acting
+        .iter()
+        .map(|k| b.env.tip_position(&b.plant, *k))
+        .collect();
+    let meas = Measurements {
+        t: 0.0,
+        q: q.to_vec(),
+        qd: qd.to_vec(),
+        ft: FtReading {
+            force_S: Vector3::new(0.0, 500.0, 0.0),
+            torque_S: Vector3::new(800.0, 0.0, 0.0),
+            valid: true,
+            saturated: false,
+        },
+        tips_W: tips,
+    };
+    c.bench_function("controller update", |bch| {
+        bch.iter(|| black_box(ctrl.update(&meas).tau[1]))
+    });
+    let mut bb = sim::build(&sc, &urdf).expect("build");
+    c.bench_function("bare engine step (rest, no contact)", |bch| {
+        bch.iter(|| bb.plant.world.step())
+    });
+}
+
+fn full_loop(c: &mut Criterion) {
+    let (mut sc, urdf) = paper();
+    // the first 0.1 s (free motion) of the paper run: loop + controller + sensor, no trace
+    sc.sim.t_end_s = 0.1;
+    let mut g = c.benchmark_group("loop");
+    g.sample_size(20);
+    g.bench_function("paper run, first 100 simulated ms", |bch| {
+        bch.iter_batched(
+            || sim::build(&sc, &urdf).expect("build"),
+            |mut b| {
+                black_box(
+                    sim::run::run(&mut b, None, |_| {})
+                        .expect("run")
+                        .summary
+                        .steps,
+                )
+            },
+            criterion::BatchSize::LargeInput,
+        )
+    });
+    g.finish();
+}
+
+criterion_group!(benches, kernels, full_loop);
+criterion_main!(benches);
