@@ -141,3 +141,24 @@ fn disturbance_observer_holds_the_pitch_of_a_failing_draw() {
         dob.face_angle_final_rad
     );
 }
+
+/// The two contact models on the paper scenario, within the tolerances that
+/// results/compare/README.md states (and explains): tips onset within one sample, ring onset
+/// within 50 ms (measured 6 ms: 4 ms from the analytic law's inset sample points), C.y force
+/// within 1%, alignment torque within 15% (measured 8%: the centre of pressure moves inwards
+/// in analytic mode), both faces flush by the paper's 5 mrad.
+#[test]
+fn contact_modes_agree_within_stated_tolerances() {
+    let e = run_paper(ContactMode::Engine, true, &[]);
+    let a = run_paper(ContactMode::Analytic, true, &[]);
+    let d = |x: Option<f64>, y: Option<f64>| (x.unwrap() - y.unwrap()).abs();
+    assert!(d(e.t_cylinder_contact_s, a.t_cylinder_contact_s) <= 0.0015);
+    assert!(d(e.t_ring_contact_s, a.t_ring_contact_s) <= 0.05);
+    assert!(d(e.force_y_mean_n, a.force_y_mean_n) <= 0.01 * 500.0);
+    let (te, ta) = (
+        e.torque_x_align_mean_nm.unwrap(),
+        a.torque_x_align_mean_nm.unwrap(),
+    );
+    assert!((te - ta).abs() <= 0.15 * te, "alignment torque {te} / {ta}");
+    assert!(e.face_angle_final_rad < 0.005 && a.face_angle_final_rad < 0.005);
+}
