@@ -251,29 +251,34 @@ fn tip_stuck_at_its_force_limit() {
     assert!(r.between(6.0, 7.0).all(|x| bit(x, fault_bits::TIP_STUCK)));
 }
 
-/// A 5 ms encoder glitch of 0.01 rad on q2 at 9.5 s: flagged on exactly 5 samples; the
-/// torque transient is over within 0.2 s and the placement still passes.
+/// A 5 ms encoder glitch of 0.01 rad on q2 at 9.5 s: flagged on exactly 5 samples; against
+/// the same run without it, the elbow torque jumps by ~300 N m while it lasts, and the
+/// placement is unchanged: the face angle follows the clean run's within 0.05 mrad (1% of
+/// the 5 mrad criterion) to the end. (The torques themselves differ afterwards by sporadic
+/// ±100-350 N m one-sample contact spikes at different instants in the two runs: with one
+/// solver iteration the contact impulses are that sensitive to last-bit differences.)
 #[test]
 fn encoder_glitch_is_ridden_out() {
     let r = run("glitch", &["faults.encoder_glitch.enabled=true"]);
+    let clean = run("noglitch", &[]);
     let n = r
         .rows
         .iter()
         .filter(|x| bit(x, fault_bits::ENCODER_GLITCH))
         .count();
     assert_eq!(n, 5);
-    let before = r.at(9.49)["tau2_nm"];
+    let diff = |c: &str, t: f64| (r.at(t)[c] - clean.at(t)[c]).abs();
+    assert!(diff("tau2_nm", 9.49) < 1e-9, "identical before the glitch");
     let peak = r
-        .between(9.5, 9.7)
-        .map(|x| (x["tau2_nm"] - before).abs())
+        .between(9.5, 9.505)
+        .map(|x| diff("tau2_nm", x["t_s"]))
         .fold(0.0, f64::max);
-    let after = r.at(9.7)["tau2_nm"];
-    assert!(peak > 10.0, "the glitch should move the torque: {peak}");
-    // 1% of the elbow's 8.6 kN m holding torque
-    assert!(
-        (after - before).abs() < 0.01 * before.abs(),
-        "{before} -> {after}"
-    );
+    assert!(peak > 100.0, "the glitch should move the torque: {peak}");
+    let angle = r
+        .between(9.5, 14.0)
+        .map(|x| diff("face_angle_rad", x["t_s"]))
+        .fold(0.0, f64::max);
+    assert!(angle < 5e-5, "face angle off the clean run by {angle} rad");
     assert_eq!(r.summary["pass"], true);
 }
 

@@ -47,17 +47,27 @@ def mc(kv, runs=50, mem=False):
     return s, wall, rss
 
 
+# TIMING_ONLY=1: keep the criteria columns of results/bench_tables.json, measure the times
+# again (on a quiet machine)
+TIMING_ONLY = os.environ.get("TIMING_ONLY") == "1"
+old = json.load(open("results/bench_tables.json")) if TIMING_ONLY else None
 out = {"configs": [], "pieces": [], "rates": [], "mc": []}
 configs = [
-    ("4 iterations, 24 pieces, dt 1 ms (default)", []),
-    ("2 iterations", ["sim.solver_iterations=2"]),
-    ("1 iteration", ["sim.solver_iterations=1"]),
-    ("4 iterations, 8 pieces", ["segment.pieces=8"]),
-    ("1 iteration, 8 pieces", ["sim.solver_iterations=1", "segment.pieces=8"]),
-    ("1 iteration, 8 pieces, dt 2 ms, 500 Hz", ["sim.solver_iterations=1", "segment.pieces=8", "sim.dt_s=0.002", "controller.rate_hz=500"]),
+    ("4 iterations, 24 pieces, dt 1 ms (last session's default)", ["sim.solver_iterations=4", "segment.pieces=24"]),
+    ("2 iterations, 24 pieces", ["sim.solver_iterations=2", "segment.pieces=24"]),
+    ("1 iteration, 24 pieces", ["sim.solver_iterations=1", "segment.pieces=24"]),
+    ("4 iterations, 8 pieces", ["sim.solver_iterations=4", "segment.pieces=8"]),
+    ("1 iteration, 8 pieces (paper.toml now)", []),
+    ("1 iteration, 8 pieces, dt 2 ms, 500 Hz controller", ["sim.dt_s=0.002", "controller.rate_hz=500"]),
 ]
-for name, kv in configs:
+for ci, (name, kv) in enumerate(configs):
     l = loop(kv)
+    if TIMING_ONLY:
+        row = old["configs"][ci]
+        row["loop_us_per_ms"] = l["loop_us_per_sim_ms_engine"]
+        row["engine_us_per_ms"] = l["engine_us_per_sim_ms_engine"]
+        out["configs"].append(row)
+        continue
     p = run(kv)
     m, wall, _ = mc(kv)
     met = m["metrics"]
@@ -79,9 +89,9 @@ for n in [8, 16, 24, 32, 64]:
 for hz, dt in [(500, 0.001), (1000, 0.001), (2000, 0.0005)]:
     kv = [f"controller.rate_hz={hz}", f"sim.dt_s={dt}"]
     l = loop(kv)
-    p = run(kv)
+    ok = old["rates"][len(out["rates"])]["paper_pass"] if TIMING_ONLY else run(kv)["pass"]
     out["rates"].append(dict(rate_hz=hz, dt_s=dt, engine=l["loop_us_per_sim_ms_engine"], analytic=l["loop_us_per_sim_ms_analytic"],
-                             paper_pass=p["pass"]))
+                             paper_pass=ok))
     print(out["rates"][-1], file=sys.stderr)
 for n in [10, 50, 200]:
     m, wall, rss = mc([], runs=n, mem=True)
