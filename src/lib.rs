@@ -11,6 +11,7 @@ pub mod control;
 pub mod dynamics;
 pub mod model;
 pub mod plant;
+pub mod replay;
 pub mod report;
 pub mod scenario;
 pub mod scene;

@@ -29,6 +29,9 @@ pub struct CompareArgs {
     /// Print compare.json to stdout.
     #[arg(long)]
     pub json: bool,
+    /// Write the Rerun recording DIR/replay.rrd of both modes (`rerun` feature).
+    #[arg(long)]
+    pub replay: bool,
 }
 
 fn run_mode(
@@ -41,6 +44,7 @@ fn run_mode(
     sc.contact = mode;
     let mut b = sim::build(&sc, urdf).map_err(|e| InputError(e.to_string()))?;
     std::fs::create_dir_all(dir)?;
+    crate::replay::write_scenario_copy(&sc, urdf, dir)?;
     let tmp = dir.join("trace.csv.partial");
     let mut w = TraceWriter::create(&tmp, &trace_header(b.env.acting.len()))?;
     let r = sim::run::run(&mut b, Some(&mut w), |_| {})?;
@@ -73,6 +77,9 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(format!("{}-compare", sc.name)));
+    if a.replay {
+        super::replay::require_rerun(&out)?;
+    }
     std::fs::create_dir_all(&out)?;
     let se = run_mode(&sc, &urdf, ContactMode::Engine, &out.join("engine"))?;
     let sa = run_mode(&sc, &urdf, ContactMode::Analytic, &out.join("analytic"))?;
@@ -108,6 +115,9 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     std::fs::rename(&tmp, out.join("compare.json"))?;
     if a.plot {
         crate::report::plot::compare_figures(&out)?;
+    }
+    if a.replay {
+        super::replay::write_recording(&out, &out.join("replay.rrd"), 1)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&j)?);

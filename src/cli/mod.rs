@@ -4,6 +4,7 @@ pub mod batch;
 pub mod bench;
 pub mod compare;
 pub mod model;
+pub mod replay;
 pub mod run;
 
 use clap::{Parser, Subcommand};
@@ -57,6 +58,11 @@ pub enum Command {
     ///
     /// Example: erector plot results/paper
     Plot { dir: std::path::PathBuf },
+    /// A Rerun recording (.rrd) of a finished run or compare: the 3D scene, forces and curves
+    /// on one timeline (needs the `rerun` feature); `--stills OUTDIR`: PNG stills instead.
+    ///
+    /// Example: erector replay results/paper -o paper.rrd
+    Replay(replay::ReplayArgs),
     /// Validate a scenario and its URDF without running (exit 0 or 2).
     ///
     /// Example: erector check scenarios/paper.toml
@@ -76,6 +82,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Compare(a) => compare::run(a),
         Command::Sweep(a) => batch::sweep(a),
         Command::Bench(a) => bench::run(a),
+        Command::Replay(a) => replay::run(a),
         Command::Check { scenario, sets } => {
             let text = std::fs::read_to_string(&scenario).map_err(|e| {
                 InputError(format!("{}: cannot read the file: {e}", scenario.display()))

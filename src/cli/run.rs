@@ -31,6 +31,9 @@ pub struct RunArgs {
     /// Draw the figures (Fig. 9-11) into DIR when the run ends.
     #[arg(long)]
     pub plot: bool,
+    /// Write the Rerun recording DIR/replay.rrd when the run ends (`rerun` feature).
+    #[arg(long)]
+    pub replay: bool,
 }
 
 #[derive(clap::ValueEnum, Debug, Clone, Copy)]
@@ -71,7 +74,11 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&sc.name));
+    if a.replay {
+        super::replay::require_rerun(&out)?;
+    }
     std::fs::create_dir_all(&out)?;
+    crate::replay::write_scenario_copy(&sc, &urdf, &out)?;
     let trace_tmp = out.join("trace.csv.partial");
     let mut trace = TraceWriter::create(&trace_tmp, &trace_header(built.env.acting.len()))?;
     let bar = (!a.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
@@ -100,6 +107,9 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     std::fs::rename(&tmp, out.join("summary.json"))?;
     if a.plot {
         crate::report::plot::run_figures(&out)?;
+    }
+    if a.replay {
+        super::replay::write_recording(&out, &out.join("replay.rrd"), 1)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(s)?);

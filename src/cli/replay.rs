@@ -1,0 +1,88 @@
+//! `erector replay DIR`: a Rerun recording (`.rrd`) of a finished run or compare, and/or
+//! plotters stills of it (`--stills OUTDIR`, no `rerun` feature needed).
+use super::InputError;
+use crate::replay::{self, Replay};
+use clap::Args;
+use std::path::{Path, PathBuf};
+
+#[derive(Args, Debug)]
+pub struct ReplayArgs {
+    /// A run directory (trace.csv, scenario.toml) or a compare directory (engine/, analytic/).
+    pub dir: PathBuf,
+    /// The recording to write (default DIR/replay.rrd; needs the `rerun` feature).
+    #[arg(short = 'o', long = "out")]
+    pub out: Option<PathBuf>,
+    /// Write PNG stills of the free, tips and ring phases into OUTDIR instead (or, with -o,
+    /// as well).
+    #[arg(long, value_name = "OUTDIR")]
+    pub stills: Option<PathBuf>,
+    /// Log the 3D scene at every N-th controller sample (the curves keep every sample).
+    #[arg(long, default_value_t = 1, value_name = "N")]
+    pub every: usize,
+}
+
+/// Fails (exit 2) when a recording is asked for in a build without the `rerun` feature.
+pub fn require_rerun(dir: &Path) -> anyhow::Result<()> {
+    if replay::HAS_RERUN {
+        Ok(())
+    } else {
+        Err(InputError(replay::feature_missing(dir)).into())
+    }
+}
+
+/// Loads every run in `dir` (one, or a compare's two).
+pub fn load_runs(dir: &Path) -> anyhow::Result<Vec<Replay>> {
+    replay::run_dirs(dir)?
+        .iter()
+        .map(|(label, d)| Replay::load(label, d))
+        .collect()
+}
+
+/// Writes the recording of `dir` to `out` and prints one line about it.
+pub fn write_recording(dir: &Path, out: &Path, every: usize) -> anyhow::Result<()> {
+    require_rerun(dir)?;
+    if every == 0 {
+        return Err(InputError("--every: must be at least 1".into()).into());
+    }
+    let runs = load_runs(dir)?;
+    #[cfg(feature = "rerun")]
+    {
+        let bytes = replay::rerun::write(&runs, out, every)?;
+        let n = runs.iter().map(|r| r.trace.len()).max().unwrap_or(0);
+        println!(
+            "wrote {} ({:.1} MB: {}, {} samples; open it with `rerun {}`)",
+            out.display(),
+            bytes as f64 / 1e6,
+            runs.iter()
+                .map(|r| r.scene.label.as_str())
+                .collect::<Vec<_>>()
+                .join(" + "),
+            n,
+            out.display()
+        );
+    }
+    #[cfg(not(feature = "rerun"))]
+    let _ = (runs, out);
+    Ok(())
+}
+
+pub fn run(a: ReplayArgs) -> anyhow::Result<()> {
+    let want_rrd = a.out.is_some() || a.stills.is_none();
+    if want_rrd {
+        require_rerun(&a.dir)?;
+    }
+    if let Some(outdir) = &a.stills {
+        let runs = load_runs(&a.dir)?;
+        let many = runs.len() > 1;
+        for r in &runs {
+            let files = crate::replay::stills::write_stills(r, outdir, many)?;
+            let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
+            println!("wrote {}", names.join(", "));
+        }
+    }
+    if want_rrd {
+        let out = a.out.clone().unwrap_or_else(|| a.dir.join("replay.rrd"));
+        write_recording(&a.dir, &out, a.every)?;
+    }
+    Ok(())
+}
