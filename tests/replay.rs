@@ -59,7 +59,7 @@ struct Content {
 fn decode(path: &Path) -> Content {
     let bytes = std::fs::read(path).unwrap();
     let mut c = Content::default();
-    let time = rerun::TimelineName::new("time");
+    let time = rerun::TimelineName::from_static_str("time");
     let scalars_id = rerun::Scalars::descriptor_scalars().component;
     let vectors_id = rerun::Arrows3D::descriptor_vectors().component;
     let text_id = rerun::TextLog::descriptor_text().component;
@@ -159,10 +159,15 @@ fn recording_holds_the_scene_the_curves_and_the_forces_of_the_trace() {
     for e in &want {
         assert!(c.times.contains_key(e), "no entity {e}");
     }
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.join("summary.json")).unwrap()).unwrap();
     assert_eq!(
-        c.stores.iter().collect::<Vec<_>>(),
-        vec!["erector-paper-fb219572ba44a160-engine"],
-        "one recording, its id from the scenario"
+        c.stores.iter().cloned().collect::<Vec<_>>(),
+        vec![format!(
+            "erector-paper-{}-engine",
+            summary["scenario_hash"].as_str().unwrap()
+        )],
+        "one recording, its id from the run's scenario"
     );
     // every controller sample is a time point, on the poses and on the curves
     for e in [
@@ -193,13 +198,27 @@ fn recording_holds_the_scene_the_curves_and_the_forces_of_the_trace() {
             "{a:?} vs {ring:?}"
         );
     }
-    // the mode log: free, then tips, then ring
-    let modes = &c.texts["/engine/mode"];
-    assert_eq!(
-        modes,
-        &vec!["engine: free", "engine: tips", "engine: ring"],
-        "{modes:?}"
-    );
+    // the mode log: an entry at every change of the trace's mode (the tips bounce on impact:
+    // free and tips alternate a few times before they hold), ending in ring
+    let text = std::fs::read_to_string(dir.join("trace.csv")).unwrap();
+    let mut lines = text.lines();
+    let im = lines
+        .next()
+        .unwrap()
+        .split(',')
+        .position(|h| h == "mode")
+        .unwrap();
+    let mut changes: Vec<String> = Vec::new();
+    for l in lines {
+        let m = l.split(',').nth(im).unwrap();
+        if changes.last().map(|x| x.as_str()) != Some(m) {
+            changes.push(m.to_string());
+        }
+    }
+    let want: Vec<String> = changes.iter().map(|m| format!("engine: {m}")).collect();
+    assert_eq!(c.texts["/engine/mode"], want);
+    assert_eq!(want.first().unwrap(), "engine: free");
+    assert_eq!(want.last().unwrap(), "engine: ring");
 }
 
 #[test]

@@ -540,6 +540,7 @@ pub fn write_scenario_copy(
 ) -> anyhow::Result<()> {
     let mut copy = sc.clone();
     copy.urdf = relative_to(urdf, dir)
+        .or_else(|| std::fs::canonicalize(urdf).ok())
         .unwrap_or_else(|| urdf.to_path_buf())
         .to_string_lossy()
         .into_owned();
