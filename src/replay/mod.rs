@@ -545,7 +545,7 @@ pub fn write_scenario_copy(
         .to_string_lossy()
         .into_owned();
     let text = format!(
-        "# The resolved scenario of this run (written by erector; `urdf` relative to this\n# directory; scenario_hash of the original: {}).\n{}",
+        "# The resolved scenario of this run, written by erector (overrides applied; `urdf`\n# relative to this directory where one exists). scenario_hash of the run: {}.\n{}",
         crate::scenario::scenario_hash(sc),
         toml::to_string(&copy)?
     );

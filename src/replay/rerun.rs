@@ -300,7 +300,10 @@ fn log_sample(
         &o,
         &(s.sensor_torque_W / TORQUE_NM_PER_M),
         if tm >= 1.0 {
-            format!("sensor τ {tm:.0} N m (τx {:.0})", s.sensor_C[3])
+            format!(
+                "sensor τ {tm:.0} N m (τx {})",
+                super::stills::n0(s.sensor_C[3])
+            )
         } else {
             String::new()
         },

@@ -59,6 +59,11 @@ impl Camera {
     }
 }
 
+/// A value rounded to whole units, without a "-0".
+pub(crate) fn n0(x: Real) -> String {
+    format!("{:.0}", if x.abs() < 0.5 { 0.0 } else { x })
+}
+
 fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
     anyhow::anyhow!("drawing failed: {e:?}")
 }
@@ -162,15 +167,114 @@ fn paint<DB: DrawingBackend>(
             (f.color.1 as Real * k) as u8,
             (f.color.2 as Real * k) as u8,
         );
-        area.draw(&Polygon::new(px.clone(), c.filled()))
-            .map_err(err)?;
+        let clipped = clip_polygon(&px, cam.size);
+        if clipped.len() < 3 {
+            continue;
+        }
+        area.draw(&Polygon::new(clipped, c.filled())).map_err(err)?;
         let mut outline = px;
         outline.push(outline[0]);
-        area.draw(&PathElement::new(
-            outline,
+        polyline(
+            area,
+            cam,
+            &outline,
             RGBColor(40, 40, 40).mix(0.35).stroke_width(1),
-        ))
-        .map_err(err)?;
+        )?;
+    }
+    Ok(())
+}
+
+/// A convex polygon (pixels) clipped to the area `[0, w] x [0, h]` (Sutherland-Hodgman):
+/// plotters does not clip to a sub-area, so a view would paint over its neighbours.
+fn clip_polygon(px: &[(i32, i32)], size: (i32, i32)) -> Vec<(i32, i32)> {
+    let mut pts: Vec<(Real, Real)> = px.iter().map(|&(x, y)| (x as Real, y as Real)).collect();
+    let (w, h) = (size.0 as Real, size.1 as Real);
+    // each edge: inside test and intersection
+    let edges: [(usize, Real, bool); 4] =
+        [(0, 0.0, true), (0, w, false), (1, 0.0, true), (1, h, false)];
+    for (axis, bound, keep_above) in edges {
+        let inside = |p: &(Real, Real)| {
+            let v = if axis == 0 { p.0 } else { p.1 };
+            if keep_above {
+                v >= bound
+            } else {
+                v <= bound
+            }
+        };
+        let mut out = Vec::with_capacity(pts.len() + 2);
+        for k in 0..pts.len() {
+            let (a, b) = (pts[k], pts[(k + 1) % pts.len()]);
+            let (ia, ib) = (inside(&a), inside(&b));
+            if ia {
+                out.push(a);
+            }
+            if ia != ib {
+                let (va, vb) = if axis == 0 { (a.0, b.0) } else { (a.1, b.1) };
+                let s = (bound - va) / (vb - va);
+                out.push((a.0 + (b.0 - a.0) * s, a.1 + (b.1 - a.1) * s));
+            }
+        }
+        pts = out;
+        if pts.is_empty() {
+            break;
+        }
+    }
+    pts.iter()
+        .map(|&(x, y)| (x.round() as i32, y.round() as i32))
+        .collect()
+}
+
+/// A segment (pixels) clipped to the area (Liang-Barsky), if any of it is inside.
+fn clip_segment(
+    a: (i32, i32),
+    b: (i32, i32),
+    size: (i32, i32),
+) -> Option<((i32, i32), (i32, i32))> {
+    let (x0, y0) = (a.0 as Real, a.1 as Real);
+    let (dx, dy) = ((b.0 - a.0) as Real, (b.1 - a.1) as Real);
+    let (mut t0, mut t1) = (0.0, 1.0);
+    for (p, q) in [
+        (-dx, x0),
+        (dx, size.0 as Real - x0),
+        (-dy, y0),
+        (dy, size.1 as Real - y0),
+    ] {
+        if p == 0.0 {
+            if q < 0.0 {
+                return None;
+            }
+            continue;
+        }
+        let r = q / p;
+        if p < 0.0 {
+            t0 = Real::max(t0, r);
+        } else {
+            t1 = Real::min(t1, r);
+        }
+        if t0 > t1 {
+            return None;
+        }
+    }
+    let at = |t: Real| ((x0 + dx * t).round() as i32, (y0 + dy * t).round() as i32);
+    Some((at(t0), at(t1)))
+}
+
+fn inside(p: (i32, i32), size: (i32, i32)) -> bool {
+    p.0 >= 0 && p.1 >= 0 && p.0 <= size.0 && p.1 <= size.1
+}
+
+/// A polyline (pixels) clipped to the area, segment by segment.
+fn polyline<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    cam: &Camera,
+    px: &[(i32, i32)],
+    style: ShapeStyle,
+) -> anyhow::Result<()> {
+    for w in px.windows(2) {
+        if let Some((a, b)) = clip_segment(w[0], w[1], cam.size) {
+            area.draw(&PathElement::new(vec![a, b], style))
+                .map_err(err)?;
+        }
     }
     Ok(())
 }
@@ -183,8 +287,7 @@ fn line<DB: DrawingBackend>(
     style: ShapeStyle,
 ) -> anyhow::Result<()> {
     let (pa, pb) = (cam.project(a), cam.project(b));
-    area.draw(&PathElement::new(vec![(pa.0, pa.1), (pb.0, pb.1)], style))
-        .map_err(err)
+    polyline(area, cam, &[(pa.0, pa.1), (pb.0, pb.1)], style)
 }
 
 /// An arrow from `a` to `b` (W) with a screen-space head and a label at its tip.
@@ -198,8 +301,10 @@ fn arrow<DB: DrawingBackend>(
 ) -> anyhow::Result<()> {
     let (pa, pb) = (cam.project(a), cam.project(b));
     let style = color.stroke_width(3);
-    area.draw(&PathElement::new(vec![(pa.0, pa.1), (pb.0, pb.1)], style))
-        .map_err(err)?;
+    polyline(area, cam, &[(pa.0, pa.1), (pb.0, pb.1)], style)?;
+    if !inside((pb.0, pb.1), cam.size) {
+        return Ok(());
+    }
     let (dx, dy) = ((pb.0 - pa.0) as Real, (pb.1 - pa.1) as Real);
     let l = dx.hypot(dy);
     if l > 4.0 {
@@ -226,7 +331,8 @@ fn text<DB: DrawingBackend>(
     at: (i32, i32),
     color: RGBColor,
 ) -> anyhow::Result<()> {
-    if s.is_empty() {
+    let (w, h) = area.dim_in_pixel();
+    if s.is_empty() || !inside(at, (w as i32 - 40, h as i32 - 10)) {
         return Ok(());
     }
     area.draw(&Text::new(
@@ -253,8 +359,7 @@ fn overlays<DB: DrawingBackend>(
                 (q.0, q.1)
             })
             .collect();
-        area.draw(&PathElement::new(px, RGBColor(255, 120, 0).stroke_width(2)))
-            .map_err(err)?;
+        polyline(area, cam, &px, RGBColor(255, 120, 0).stroke_width(2))?;
     }
     // C axes (0.4 m)
     let names = ["x", "y", "z"];
@@ -315,7 +420,7 @@ fn overlays<DB: DrawingBackend>(
             &o,
             &s.sensor_torque_W,
             RGBColor(130, 0, 200),
-            &format!("sensor τ {tm:.0} N m (τx {:.0})", s.sensor_C[3]),
+            &format!("sensor τ {tm:.0} N m (τx {})", n0(s.sensor_C[3])),
         )?;
     }
     Ok(())
@@ -351,8 +456,7 @@ fn torque_arc<DB: DrawingBackend>(
             (q.0, q.1)
         })
         .collect();
-    area.draw(&PathElement::new(px, color.stroke_width(3)))
-        .map_err(err)?;
+    polyline(area, cam, &px, color.stroke_width(3))?;
     let a = pts[n - 2];
     arrow(area, cam, &a, &pts[n], color, label)
 }
@@ -437,15 +541,15 @@ pub fn render(r: &Replay, row: usize, phase: &str, path: &Path) -> anyhow::Resul
         let root = BitMapBackend::new(&tmp, (w, h)).into_drawing_area();
         root.fill(&WHITE).map_err(err)?;
         let head = format!(
-            "{} ({}): t = {:.3} s, mode {} ({phase}); face angle {:.2} mrad, gap {:.1} mm; sensor C.y {:.0} N, τx {:.0} N m",
+            "{} ({}): t = {:.3} s, mode {} ({phase}); face angle {:.2} mrad, gap {:.1} mm; sensor C.y {} N, τx {} N m",
             r.scene.scenario.name,
             r.scene.label,
             s.t_s,
             s.mode,
             s.face_angle_rad * 1e3,
             s.face_gap_m * 1e3,
-            s.sensor_C[1],
-            s.sensor_C[3]
+            n0(s.sensor_C[1]),
+            n0(s.sensor_C[3])
         );
         let root = root.titled(&head, ("sans-serif", 20)).map_err(err)?;
         let (left, right) = root.split_horizontally(1000);
@@ -464,7 +568,7 @@ pub fn render(r: &Replay, row: usize, phase: &str, path: &Path) -> anyhow::Resul
         text(
             &left,
             "overview (orthographic); orange wireframe: the controller's estimate",
-            (10, lh as i32 - 24),
+            (10, 8),
             RGBColor(60, 60, 60),
         )?;
         // top view of the crown
