@@ -14,4 +14,5 @@ for ke in 2.5e5 5e5 1e6 2e6 5e6; do
   $E run scenarios/paper.toml --quiet --set ring.mount_stiffness_n_m=$ke --out results/paper/ke/engine_$ke || true
   $E run scenarios/paper.toml --quiet --contact analytic --set analytic.ring.ke_n_m=$ke --out results/paper/ke/analytic_$ke || true
 done
+$E replay results/paper --stills results/paper                               # replay_{free,tips,ring}.png
 find results/paper -name trace.csv -delete
