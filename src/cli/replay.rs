@@ -38,8 +38,8 @@ pub fn load_runs(dir: &Path) -> anyhow::Result<Vec<Replay>> {
         .collect()
 }
 
-/// Writes the recording of `dir` to `out` and prints one line about it.
-pub fn write_recording(dir: &Path, out: &Path, every: usize) -> anyhow::Result<()> {
+/// Writes the recording of `dir` to `out` and, unless `quiet`, prints one line about it.
+pub fn write_recording(dir: &Path, out: &Path, every: usize, quiet: bool) -> anyhow::Result<()> {
     require_rerun(dir)?;
     if every == 0 {
         return Err(InputError("--every: must be at least 1".into()).into());
@@ -49,20 +49,22 @@ pub fn write_recording(dir: &Path, out: &Path, every: usize) -> anyhow::Result<(
     {
         let bytes = replay::rerun::write(&runs, out, every)?;
         let n = runs.iter().map(|r| r.trace.len()).max().unwrap_or(0);
-        println!(
-            "wrote {} ({:.1} MB: {}, {} samples; open it with `rerun {}`)",
-            out.display(),
-            bytes as f64 / 1e6,
-            runs.iter()
-                .map(|r| r.scene.label.as_str())
-                .collect::<Vec<_>>()
-                .join(" + "),
-            n,
-            out.display()
-        );
+        if !quiet {
+            println!(
+                "wrote {} ({:.1} MB: {}, {} samples; open it with `rerun {}`)",
+                out.display(),
+                bytes as f64 / 1e6,
+                runs.iter()
+                    .map(|r| r.scene.label.as_str())
+                    .collect::<Vec<_>>()
+                    .join(" + "),
+                n,
+                out.display()
+            );
+        }
     }
     #[cfg(not(feature = "rerun"))]
-    let _ = (runs, out);
+    let _ = (runs, out, quiet);
     Ok(())
 }
 
@@ -82,7 +84,7 @@ pub fn run(a: ReplayArgs) -> anyhow::Result<()> {
     }
     if want_rrd {
         let out = a.out.clone().unwrap_or_else(|| a.dir.join("replay.rrd"));
-        write_recording(&a.dir, &out, a.every)?;
+        write_recording(&a.dir, &out, a.every, false)?;
     }
     Ok(())
 }

@@ -109,7 +109,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         crate::report::plot::run_figures(&out)?;
     }
     if a.replay {
-        super::replay::write_recording(&out, &out.join("replay.rrd"), 1)?;
+        super::replay::write_recording(&out, &out.join("replay.rrd"), 1, a.quiet || a.json)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(s)?);
