@@ -144,7 +144,7 @@ fn disturbance_observer_holds_the_pitch_of_a_failing_draw() {
 
 /// The two contact models on the paper scenario, within the tolerances that
 /// results/compare/README.md states (and explains): tips onset within one sample, ring onset
-/// within 50 ms (measured 6 ms: 4 ms from the analytic law's inset sample points), C.y force
+/// within 50 ms (measured 7 ms: 4 ms from the analytic law's inset sample points), C.y force
 /// within 1%, alignment torque within 15% (measured 8%: the centre of pressure moves inwards
 /// in analytic mode), both faces flush by the paper's 5 mrad.
 #[test]
