@@ -5,9 +5,7 @@ use criterion::{criterion_group, criterion_main, Criterion};
 use erector::control::Controller;
 use erector::dynamics::{self, crba::crba, jacobian, DynData};
 use erector::scenario::load_scenario;
-use erector::sensor::{FtReading, Measurements};
 use erector::sim;
-use nalgebra::Vector3;
 use std::hint::black_box;
 
 fn paper() -> (erector::scenario::Scenario, std::path::PathBuf) {
@@ -23,8 +21,7 @@ fn kernels(c: &mut Criterion) {
     let m = b.controller_model.clone();
     let seg = b.segment_frame;
     let mut d = DynData::new(&m);
-    let q = [0.0, 0.05, -0.05, 0.1, 0.01, -0.01, 0.02];
-    let qd = [0.0, 0.01, -0.01, 0.05, 0.001, 0.002, 0.01];
+    let (q, qd) = (erector::cli::bench::BENCH_Q, erector::cli::bench::BENCH_QD);
     let mut out = [0.0; 7];
     c.bench_function("crba D(q)", |bch| {
         bch.iter(|| black_box(crba(&m, &mut d, black_box(&q))[(0, 0)]))
@@ -45,24 +42,7 @@ fn kernels(c: &mut Criterion) {
         bch.iter(|| black_box(jacobian::all_terms(&m, &mut d, black_box(&q), &qd, seg)[0]))
     });
     let mut ctrl = Controller::new(m.clone(), &sc.controller, seg, b.sensor_frame);
-    let tips: Vec<Vector3<f64>> = b
-        .env
-        .acting
-        .iter()
-        .map(|k| b.env.tip_position(&b.plant, *k))
-        .collect();
-    let meas = Measurements {
-        t: 0.0,
-        q: q.to_vec(),
-        qd: qd.to_vec(),
-        ft: FtReading {
-            force_S: Vector3::new(0.0, 500.0, 0.0),
-            torque_S: Vector3::new(800.0, 0.0, 0.0),
-            valid: true,
-            saturated: false,
-        },
-        tips_W: tips,
-    };
+    let meas = erector::cli::bench::bench_measurements(&b, &q, &qd);
     c.bench_function("controller update", |bch| {
         bch.iter(|| black_box(ctrl.update(&meas).tau[1]))
     });

@@ -124,12 +124,13 @@ fn sigint_keeps_finished_runs_and_resume_completes_the_batch() {
             "montecarlo".to_string(),
             "scenarios/paper.toml".into(),
             "--runs".into(),
-            "6".into(),
+            "12".into(),
             "--jobs".into(),
             "1".into(),
             "--quiet".into(),
             "--set".into(),
             "sim.t_end_s=6".into(),
+            "--traces".into(),
             "--out".into(),
             out.to_string_lossy().into_owned(),
         ]
@@ -139,9 +140,23 @@ fn sigint_keeps_finished_runs_and_resume_completes_the_batch() {
         .current_dir(env!("CARGO_MANIFEST_DIR"))
         .spawn()
         .unwrap();
-    // one run of 6 s simulated takes 0.7-1.4 s here (2 cores shared with other tests):
-    // interrupt after a few; the batch of 6 would need at least 4 s
-    std::thread::sleep(std::time::Duration::from_millis(2500));
+    // interrupt as soon as the first run has finished (its trace is renamed from
+    // trace.csv.partial to trace.csv when it ends); one run of 6 s simulated takes 0.2-0.5 s
+    // here, the batch of 12 several s
+    let finished = |dir: &Path| {
+        std::fs::read_dir(dir)
+            .map(|rd| {
+                rd.flatten()
+                    .filter(|e| e.path().join("trace.csv").exists())
+                    .count()
+            })
+            .unwrap_or(0)
+    };
+    let t0 = std::time::Instant::now();
+    while finished(&cut.join("runs")) == 0 {
+        assert!(t0.elapsed().as_secs() < 120, "no run finished within 2 min");
+        std::thread::sleep(std::time::Duration::from_millis(10));
+    }
     let st = Command::new("kill")
         .args(["-INT", &child.id().to_string()])
         .status()
@@ -151,9 +166,9 @@ fn sigint_keeps_finished_runs_and_resume_completes_the_batch() {
     assert_eq!(status.code(), Some(1), "an interrupted batch exits 1");
     let csv = std::fs::read_to_string(cut.join("runs.csv")).unwrap();
     let done = csv.lines().count() - 1;
-    // timing decides how many finished (0 on a very slow machine); never all of them
+    // at least the one seen before the interrupt; never all of them
     assert!(
-        done < 6,
+        (1..12).contains(&done),
         "{done} runs kept: the interrupt came too late to test anything"
     );
     // every kept row is complete and parses

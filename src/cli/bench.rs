@@ -92,6 +92,32 @@ pub struct Bench {
     pub cores: usize,
 }
 
+/// The joint state the kernels are timed at (a pose near the paper's start, moving).
+pub const BENCH_Q: [f64; 7] = [0.0, 0.05, -0.05, 0.1, 0.01, -0.01, 0.02];
+pub const BENCH_QD: [f64; 7] = [0.0, 0.01, -0.01, 0.05, 0.001, 0.002, 0.01];
+
+/// What the controller is timed on: the joint state, the built world's acting tips, and an
+/// F/T reading of the alignment phase (500 N along the thrust, 800 N m).
+pub fn bench_measurements(b: &sim::Built, q: &[f64], qd: &[f64]) -> Measurements {
+    Measurements {
+        t: 0.0,
+        q: q.to_vec(),
+        qd: qd.to_vec(),
+        ft: FtReading {
+            force_S: Vector3::new(0.0, 500.0, 0.0),
+            torque_S: Vector3::new(800.0, 0.0, 0.0),
+            valid: true,
+            saturated: false,
+        },
+        tips_W: b
+            .env
+            .acting
+            .iter()
+            .map(|k| b.env.tip_position(&b.plant, *k))
+            .collect(),
+    }
+}
+
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let sc = load(&a.scenario, &a.sets, None, None)?;
     let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
@@ -99,8 +125,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let m = b.controller_model.clone();
     let seg = b.segment_frame;
     let mut d = DynData::new(&m);
-    let q = [0.0, 0.05, -0.05, 0.1, 0.01, -0.01, 0.02];
-    let qd = [0.0, 0.01, -0.01, 0.05, 0.001, 0.002, 0.01];
+    let (q, qd) = (BENCH_Q, BENCH_QD);
     let mut out = [0.0; 7];
     let (nb, per) = (200, 200);
     let crba_t = time_it(nb, per, || {
@@ -125,24 +150,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     });
     std::hint::black_box(rnea(&m, &mut d, &q, &qd, &qd)[0]);
     let mut ctrl = Controller::new(m.clone(), &sc.controller, seg, b.sensor_frame);
-    let tips: Vec<Vector3<f64>> = b
-        .env
-        .acting
-        .iter()
-        .map(|k| b.env.tip_position(&b.plant, *k))
-        .collect();
-    let meas = Measurements {
-        t: 0.0,
-        q: q.to_vec(),
-        qd: qd.to_vec(),
-        ft: FtReading {
-            force_S: Vector3::new(0.0, 500.0, 0.0),
-            torque_S: Vector3::new(800.0, 0.0, 0.0),
-            valid: true,
-            saturated: false,
-        },
-        tips_W: tips,
-    };
+    let meas = bench_measurements(&b, &q, &qd);
     let ctrl_t = time_it(nb, per, || {
         std::hint::black_box(ctrl.update(&meas).tau[1]);
     });

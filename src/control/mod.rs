@@ -111,14 +111,6 @@ pub struct Controller {
     pub status: ControlStatus,
 }
 
-/// The controller state a release resets.
-struct Supervision<'a> {
-    release: &'a mut Option<(u64, bool)>,
-    p_d: &'a mut Option<(V3, UnitQuaternion<Real>)>,
-    pos_int: &'a mut Vector6<Real>,
-    updates: u64,
-}
-
 fn quat_err(q_d: &UnitQuaternion<Real>, q: &UnitQuaternion<Real>) -> V3 {
     // vector part of Q_d Q⁻¹ (W), shortest way round
     let e = q_d * q.inverse();
@@ -175,14 +167,6 @@ impl Controller {
         }
     }
 
-    /// Starts a release: hold the pose the segment has now (bumpless) on every axis, fade
-    /// S out; `latched` (F/T fallback) keeps position control for the rest of the run.
-    fn begin_release(s: &mut Supervision, p_T: V3, q_T: UnitQuaternion<Real>, latched: bool) {
-        *s.release = Some((s.updates, latched));
-        *s.p_d = Some((p_T, q_T));
-        *s.pos_int = Vector6::zeros();
-    }
-
     pub fn model(&self) -> &RobotModel {
         &self.model
     }
@@ -236,21 +220,10 @@ impl Controller {
             self.last_f = f_raw;
             self.last_t = t_raw;
         }
-        if !matches!(self.release, Some((_, true)))
-            && self.ft_bad_run as Real * self.dt >= c.ft_timeout_s - 1e-12
-        {
-            Self::begin_release(
-                &mut Supervision {
-                    release: &mut self.release,
-                    p_d: &mut self.p_d,
-                    pos_int: &mut self.pos_int,
-                    updates: self.updates,
-                },
-                p_T,
-                q_T,
-                true,
-            );
-        }
+        // a release to begin at this sample: Some(true) = the F/T fallback (latched)
+        let mut begin: Option<bool> = (!matches!(self.release, Some((_, true)))
+            && self.ft_bad_run as Real * self.dt >= c.ft_timeout_s - 1e-12)
+            .then_some(true);
         let f_W = x_ws.rot * self.last_f;
         let t_T = x_ws.rot * self.last_t + (x_ws.pos - p_T).cross(&f_W);
         // the constraint frame C from the acting tips
@@ -283,18 +256,17 @@ impl Controller {
                 0
             };
         }
-        if self.release.is_none() && self.below_run as Real * self.dt >= c.contact_loss_s - 1e-12 {
-            Self::begin_release(
-                &mut Supervision {
-                    release: &mut self.release,
-                    p_d: &mut self.p_d,
-                    pos_int: &mut self.pos_int,
-                    updates: self.updates,
-                },
-                p_T,
-                q_T,
-                false,
-            );
+        if begin.is_none()
+            && self.release.is_none()
+            && self.below_run as Real * self.dt >= c.contact_loss_s - 1e-12
+        {
+            begin = Some(false);
+        }
+        if let Some(latched) = begin {
+            // hold the pose the segment has now (bumpless) on every axis, fade S out
+            self.release = Some((self.updates, latched));
+            self.p_d = Some((p_T, q_T));
+            self.pos_int = Vector6::zeros();
         }
         let (p_d, q_d) = *self.p_d.get_or_insert((p_T, q_T));
         // the release's gain on S: 1 → 0 along a half cosine over its ramp; once a contact
