@@ -13,9 +13,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("erector-replay-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::fresh_tmp("replay", name)
 }
 
 /// A 9 s paper run (free until 4.8 s, tips, ring contact at 8.0 s), written once per test
@@ -24,22 +22,7 @@ fn paper_run() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
         let d = tmp("paper");
-        let o = erector(&[
-            "run",
-            "scenarios/paper.toml",
-            "--set",
-            "sim.t_end_s=9.0",
-            "--out",
-            d.to_str().unwrap(),
-            "--quiet",
-            "--replay",
-        ]);
-        // exit 1 is fine: 9 s is too short to pass the face criteria
-        assert!(
-            o.status.code() == Some(0) || o.status.code() == Some(1),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        common::paper_run_9s(&d, &["--replay"]);
         assert!(d.join("replay.rrd").is_file());
         d
     })

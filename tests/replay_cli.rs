@@ -10,9 +10,7 @@ use std::path::{Path, PathBuf};
 use std::sync::OnceLock;
 
 fn tmp(name: &str) -> PathBuf {
-    let d = std::env::temp_dir().join(format!("erector-replay-cli-{}-{name}", std::process::id()));
-    let _ = std::fs::remove_dir_all(&d);
-    d
+    common::fresh_tmp("replay-cli", name)
 }
 
 /// A 9 s paper run (free, tips from 4.8 s, ring from 8.0 s), written once per test binary.
@@ -20,21 +18,7 @@ fn paper_run() -> &'static Path {
     static DIR: OnceLock<PathBuf> = OnceLock::new();
     DIR.get_or_init(|| {
         let d = tmp("paper");
-        let o = erector(&[
-            "run",
-            "scenarios/paper.toml",
-            "--set",
-            "sim.t_end_s=9.0",
-            "--out",
-            d.to_str().unwrap(),
-            "--quiet",
-        ]);
-        // exit 1: 9 s is too short to pass the face criteria
-        assert!(
-            matches!(o.status.code(), Some(0) | Some(1)),
-            "{}",
-            String::from_utf8_lossy(&o.stderr)
-        );
+        common::paper_run_9s(&d, &[]);
         assert!(
             d.join("scenario.toml").is_file(),
             "run writes its scenario copy"
