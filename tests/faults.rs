@@ -133,7 +133,7 @@ fn ft_frozen_falls_back_to_position_control() {
     assert!(s_step < 0.0035, "S step {s_step}");
     assert!(r.between(9.6, 14.0).all(|x| x["S_y"] == 0.0));
     // the pose is held: within half the paper's 0.01 m face-gap tolerance over the last 4 s
-    // (measured 2.3 mm: the PD and the 1 Hz observer against the tips' 1400 N, of which
+    // (measured 3.0 mm: the PD and the 1 Hz observer against the tips' 1400 N, of which
     // the frozen reading still claims 500 N)
     let y: Vec<f64> = r.between(10.0, 14.0).map(|x| x["seg_y_m"]).collect();
     let spread =
