@@ -141,14 +141,13 @@ pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenari
                     Some(slot) => {
                         // the value must fit its key: checked here so that the message
                         // names the --set that is wrong
-                        let old = std::mem::replace(slot, value.clone());
+                        *slot = value.clone();
                         let probe = toml::to_string(&table)
                             .ok()
                             .map(|text| toml::from_str::<Scenario>(&text));
                         if let Some(Err(e)) = probe {
                             return Err(err(file, format!("--set {s}: {}", e.message())));
                         }
-                        let _ = old;
                         break;
                     }
                     None if option_key(key) => {
