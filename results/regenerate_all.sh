@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates every committed result (about 6 minutes on 2 cores). Traces are not kept.
+# Regenerates every committed result (about 4 minutes on 2 cores; results/bench.md: tools/bench_tables.py). Traces are not kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -q
@@ -19,3 +19,4 @@ $E sweep scenarios/sweep_segment_tolerances.toml --jobs 2 --quiet --out results/
 $E plot results/sweep_segment_tolerances
 find results -name trace.csv -delete
 rm -f results/compare/compare.csv
+python3 tools/readme_tables.py   # the number tables of the READMEs (their prose is by hand)
