@@ -298,3 +298,33 @@ fn all_terms_in_one_pass_equals_the_separate_algorithms() {
             .all(|(x, y)| (x - y).abs() < 1e-9));
     }
 }
+
+/// The controller's CRBA skips the locked q0 (`DynData::locked_leading = 1`): the rest of D
+/// is bit for bit the full CRBA's, the skipped row and column are zero.
+#[test]
+fn crba_with_a_locked_leading_joint_keeps_the_rest_exactly() {
+    let m = erector();
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    for _ in 0..20 {
+        let (q, _, _) = random_state(&m, &mut rng);
+        let mut full = DynData::new(&m);
+        let d_full = crba(&m, &mut full, &q).clone();
+        let mut part = DynData::new(&m);
+        part.locked_leading = 1;
+        let d_part = crba(&m, &mut part, &q).clone();
+        let n = m.nq();
+        for i in 0..n {
+            for j in 0..n {
+                if i == 0 || j == 0 {
+                    assert_eq!(d_part[(i, j)], 0.0);
+                } else {
+                    assert_eq!(
+                        d_part[(i, j)].to_bits(),
+                        d_full[(i, j)].to_bits(),
+                        "{i},{j}"
+                    );
+                }
+            }
+        }
+    }
+}

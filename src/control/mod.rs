@@ -129,7 +129,9 @@ impl Controller {
         seg_frame: usize,
         sensor_frame: usize,
     ) -> Self {
-        let data = DynData::new(&model);
+        let mut data = DynData::new(&model);
+        // q0 is locked during a placement: D's row and column of it are never used
+        data.locked_leading = 1;
         let l = &cfg.laws;
         Controller {
             model,

@@ -19,22 +19,24 @@ pub fn crba_after_kinematics<'a>(model: &RobotModel, data: &'a mut DynData) -> &
     for b in 0..=n {
         data.ic[b] = data.inertia[b];
     }
-    // Backward pass: composite inertia of each subtree, in its body's frame.
+    let locked = data.locked_leading.min(n);
+    // Backward pass: composite inertia of each subtree, in its body's frame (not into the
+    // bodies of locked leading joints: only their own columns would use it).
     for i in (0..n).rev() {
         let p = model.joints[i].parent_body;
-        if p != 0 {
+        if p != 0 && p - 1 >= locked {
             let c = data.ic[i + 1].to_parent(&data.x_parent[i]);
             data.ic[p] = data.ic[p].add(&c);
         }
     }
     // Columns: F = I^c_i S_i carried to each ancestor j: D_ij = S_j · F.
-    for i in 0..n {
+    for i in locked..n {
         let mut f = data.ic[i + 1].mul(&data.s[i]);
         data.mass_matrix[(i, i)] = data.s[i].dot(&f);
         let mut j = i;
         loop {
             let p = model.joints[j].parent_body;
-            if p == 0 {
+            if p == 0 || p - 1 < locked {
                 break;
             }
             f = data.x_parent[j].force_to_parent(&f);

@@ -49,6 +49,11 @@ pub struct DynData {
     pub x_bf: Vec<Xform>,
     /// `ancestor[a * n + b]`: joint `a` is on the path from the root to joint `b`.
     pub ancestor: Vec<bool>,
+    /// CRBA does not compute the rows and columns of the first `locked_leading` joints
+    /// (they keep what they held: zero in a fresh `DynData`); a caller that keeps those
+    /// joints locked, like the controller with q0, needs only the rest, which is bit for bit
+    /// the same either way. Default 0.
+    pub locked_leading: usize,
 }
 
 impl DynData {
@@ -104,6 +109,7 @@ impl DynData {
             ancestor: (0..n * n)
                 .map(|k| crba::is_ancestor(model, k / n.max(1), k % n.max(1)))
                 .collect(),
+            locked_leading: 0,
         }
     }
 }
