@@ -72,26 +72,10 @@ fn paper_engine_nominal() {
 }
 
 #[test]
-fn paper_engine_perturbed() {
-    check(
-        &run_paper(ContactMode::Engine, true, &[]),
-        "engine perturbed",
-    );
-}
-
-#[test]
 fn paper_analytic_nominal() {
     check(
         &run_paper(ContactMode::Analytic, false, &[]),
         "analytic nominal",
-    );
-}
-
-#[test]
-fn paper_analytic_perturbed() {
-    check(
-        &run_paper(ContactMode::Analytic, true, &[]),
-        "analytic perturbed",
     );
 }
 
@@ -147,10 +131,13 @@ fn disturbance_observer_holds_the_pitch_of_a_failing_draw() {
 /// within 50 ms (measured 7 ms: 4 ms from the analytic law's inset sample points), C.y force
 /// within 1%, alignment torque within 15% (measured 8%: the centre of pressure moves inwards
 /// in analytic mode), both faces flush by the paper's 5 mrad.
+/// (These are also the paper's two perturbed runs: each meets every criterion of `check`.)
 #[test]
 fn contact_modes_agree_within_stated_tolerances() {
     let e = run_paper(ContactMode::Engine, true, &[]);
     let a = run_paper(ContactMode::Analytic, true, &[]);
+    check(&e, "engine perturbed");
+    check(&a, "analytic perturbed");
     let d = |x: Option<f64>, y: Option<f64>| (x.unwrap() - y.unwrap()).abs();
     assert!(d(e.t_cylinder_contact_s, a.t_cylinder_contact_s) <= 0.0015);
     assert!(d(e.t_ring_contact_s, a.t_ring_contact_s) <= 0.05);

@@ -318,14 +318,12 @@ fn validate_gains(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     let c = &sc.controller;
     let t = 1.0 / c.rate_hz;
     let (g, f, i) = (&c.position, &c.force, &c.impedance);
-    let loops: [(&str, f64, f64, f64, bool); 7] = [
+    let loops: [(&str, f64, f64, f64, bool); 5] = [
         ("position.p_l/d_l", g.p_l, g.d_l, 1.0, false),
         ("position.p_o/d_o", g.p_o, g.d_o, 1.0, false),
         ("force.p_fp/d_f", f.p_fp, f.d_f, 1.0, false),
         ("impedance.p_li/d_li/m_li", i.p_li, i.d_li, i.m_li, true),
         ("impedance.p_oi/d_oi/m_oi", i.p_oi, i.d_oi, i.m_oi, true),
-        ("force.p_f", f.p_f, 1.0, 1.0, true),
-        ("force.p_i", f.p_i, 1.0, 1.0, true),
     ];
     for (k, p, d, m, may_be_zero) in loops {
         if !(p.is_finite() && d.is_finite() && m.is_finite()) || m <= 0.0 {
@@ -333,12 +331,6 @@ fn validate_gains(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
                 file,
                 format!("controller.{k} = {p}/{d}/{m}: gains must be finite, masses > 0"),
             ));
-        }
-        if k.starts_with("force.p_") {
-            if p < 0.0 {
-                return Err(err(file, format!("controller.{k} = {p}: must be >= 0")));
-            }
-            continue;
         }
         let (p, d) = (p / m, d / m);
         let ok = (if may_be_zero { p >= 0.0 } else { p > 0.0 })
@@ -355,13 +347,20 @@ fn validate_gains(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
             ));
         }
     }
+    // the force law's outer PI (eq. 23) acts through the unknown contact stiffness: only
+    // its sign can be checked
+    for (k, v) in [("force.p_f", f.p_f), ("force.p_i", f.p_i)] {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(err(file, format!("controller.{k} = {v}: must be >= 0")));
+        }
+    }
     Ok(())
 }
 
 fn validate_sensing_and_faults(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
     let (s, en, c, f) = (&sc.sensor, &sc.encoder, &sc.controller, &sc.faults);
-    let nonneg: [(&str, f64); 11] = [
+    let nonneg: [(&str, f64); 14] = [
         ("sensor.noise_force_n", s.noise_force_n),
         ("sensor.noise_torque_nm", s.noise_torque_nm),
         ("sensor.lowpass_hz", s.lowpass_hz),
@@ -373,18 +372,11 @@ fn validate_sensing_and_faults(sc: &Scenario, file: &Path) -> Result<(), Scenari
         ("controller.ft_fallback_ramp_s", c.ft_fallback_ramp_s),
         ("faults.ft_dropout.start_s", f.ft_dropout.start_s),
         ("faults.ft_bias_step.t_s", f.ft_bias_step.t_s),
-    ];
-    for (k, v) in nonneg {
-        if !(v.is_finite() && v >= 0.0) {
-            return e(k, v, "finite and >= 0");
-        }
-    }
-    let more: [(&str, f64); 3] = [
         ("faults.tip_retreat.t_s", f.tip_retreat.t_s),
         ("faults.tip_stuck.t_s", f.tip_stuck.t_s),
         ("faults.encoder_glitch.start_s", f.encoder_glitch.start_s),
     ];
-    for (k, v) in more {
+    for (k, v) in nonneg {
         if !(v.is_finite() && v >= 0.0) {
             return e(k, v, "finite and >= 0");
         }
