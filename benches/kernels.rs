@@ -21,30 +21,42 @@ fn kernels(c: &mut Criterion) {
     let m = b.controller_model.clone();
     let seg = b.segment_frame;
     let mut d = DynData::new(&m);
-    let (q, qd) = (erector::cli::bench::BENCH_Q, erector::cli::bench::BENCH_QD);
+    // a new state every call (q0 fixed), as in a run: see `bench_states`
+    let (qs, qd) = (
+        erector::cli::bench::bench_states(),
+        erector::cli::bench::BENCH_QD,
+    );
+    let mut k = 0;
+    let mut next = move || {
+        k = (k + 1) % qs.len();
+        qs[k]
+    };
     let mut out = [0.0; 7];
     c.bench_function("crba D(q)", |bch| {
-        bch.iter(|| black_box(crba(&m, &mut d, black_box(&q))[(0, 0)]))
+        bch.iter(|| black_box(crba(&m, &mut d, &next())[(0, 0)]))
     });
     c.bench_function("rnea C(q,qd)qd + phi(q)", |bch| {
         bch.iter(|| {
-            dynamics::bias(&m, &mut d, black_box(&q), &qd, &mut out);
+            dynamics::bias(&m, &mut d, &next(), &qd, &mut out);
             black_box(out[1])
         })
     });
     c.bench_function("jacobian J(q)", |bch| {
-        bch.iter(|| black_box(jacobian::frame_jacobian(&m, &mut d, black_box(&q), seg)[(0, 1)]))
+        bch.iter(|| black_box(jacobian::frame_jacobian(&m, &mut d, &next(), seg)[(0, 1)]))
     });
     c.bench_function("jdot_qdot", |bch| {
-        bch.iter(|| black_box(jacobian::frame_jdot_qdot(&m, &mut d, black_box(&q), &qd, seg)[0]))
+        bch.iter(|| black_box(jacobian::frame_jdot_qdot(&m, &mut d, &next(), &qd, seg)[0]))
     });
     c.bench_function("all model terms, one pass", |bch| {
-        bch.iter(|| black_box(jacobian::all_terms(&m, &mut d, black_box(&q), &qd, seg)[0]))
+        bch.iter(|| black_box(jacobian::all_terms(&m, &mut d, &next(), &qd, seg)[0]))
     });
     let mut ctrl = Controller::new(m.clone(), &sc.controller, seg, b.sensor_frame);
-    let meas = erector::cli::bench::bench_measurements(&b, &q, &qd);
+    let mut meas = erector::cli::bench::bench_measurements(&b, &erector::cli::bench::BENCH_Q, &qd);
     c.bench_function("controller update", |bch| {
-        bch.iter(|| black_box(ctrl.update(&meas).tau[1]))
+        bch.iter(|| {
+            meas.q.copy_from_slice(&next());
+            black_box(ctrl.update(&meas).tau[1])
+        })
     });
     let mut bb = sim::build(&sc, &urdf).expect("build");
     c.bench_function("bare engine step (rest, no contact)", |bch| {

@@ -328,3 +328,46 @@ fn crba_with_a_locked_leading_joint_keeps_the_rest_exactly() {
         }
     }
 }
+
+/// The per-joint transform cache (`DynData::x_parent_q`): one `DynData` driven through
+/// states that change some joints and repeat others (q0 held, as in a placement; a state
+/// revisited; a joint returned to an earlier value) gives, bit for bit, what a fresh
+/// `DynData` gives for each state. A stale transform would differ by the joint's motion.
+#[test]
+fn reused_dyndata_with_cached_joint_transforms_equals_a_fresh_one() {
+    let m = erector();
+    let seg = m.frame_id("segment").unwrap();
+    let mut rng = ChaCha8Rng::seed_from_u64(12);
+    let mut reused = DynData::new(&m);
+    let (mut q, qd, _) = random_state(&m, &mut rng);
+    let first = q.clone();
+    for step in 0..30 {
+        match step % 3 {
+            // some joints move, q0 and one other stay
+            0 => {
+                for k in [1, 3, 5] {
+                    q[k] += rng.random_range(-0.01..0.01);
+                }
+            }
+            1 => q = first.clone(),
+            _ => q[2] += 1e-9,
+        }
+        let mut fresh = DynData::new(&m);
+        let a = jacobian::all_terms(&m, &mut reused, &q, &qd, seg);
+        let b = jacobian::all_terms(&m, &mut fresh, &q, &qd, seg);
+        let bits = |x: &[f64]| x.iter().map(|v| v.to_bits()).collect::<Vec<_>>();
+        assert_eq!(bits(a.as_slice()), bits(b.as_slice()), "J̇q̇, step {step}");
+        assert_eq!(bits(reused.tau.as_slice()), bits(fresh.tau.as_slice()));
+        assert_eq!(
+            bits(reused.mass_matrix.as_slice()),
+            bits(fresh.mass_matrix.as_slice())
+        );
+        assert_eq!(
+            bits(reused.jacobian.as_slice()),
+            bits(fresh.jacobian.as_slice())
+        );
+        let pr = kinematics::frame_pose(&m, &reused, seg);
+        let pf = kinematics::frame_pose(&m, &fresh, seg);
+        assert_eq!(pr, pf, "segment pose, step {step}");
+    }
+}

@@ -96,6 +96,22 @@ pub struct Bench {
 pub const BENCH_Q: [f64; 7] = [0.0, 0.05, -0.05, 0.1, 0.01, -0.01, 0.02];
 pub const BENCH_QD: [f64; 7] = [0.0, 0.01, -0.01, 0.05, 0.001, 0.002, 0.01];
 
+/// The states the kernels cycle through: [`BENCH_Q`] with joints 1-6 moved by `k · 1e-4`
+/// (rad or m) for `k = 0..16` and q0 fixed, as in a placement. No two consecutive calls see
+/// the same q, as in a run: the model reuses a joint's transform only while its value is
+/// unchanged (q0), and a bench on one repeated state would time that cache instead.
+pub fn bench_states() -> Vec<[f64; 7]> {
+    (0..16)
+        .map(|k| {
+            let mut q = BENCH_Q;
+            for v in &mut q[1..] {
+                *v += k as f64 * 1e-4;
+            }
+            q
+        })
+        .collect()
+}
+
 /// What the controller is timed on: the joint state, the built world's acting tips, and an
 /// F/T reading of the alignment phase (500 N along the thrust, 800 N m).
 pub fn bench_measurements(b: &sim::Built, q: &[f64], qd: &[f64]) -> Measurements {
@@ -125,33 +141,39 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let m = b.controller_model.clone();
     let seg = b.segment_frame;
     let mut d = DynData::new(&m);
-    let (q, qd) = (BENCH_Q, BENCH_QD);
+    let (qs, qd) = (bench_states(), BENCH_QD);
     let mut out = [0.0; 7];
     let (nb, per) = (200, 200);
+    let mut k = 0;
+    let mut next = || {
+        k = (k + 1) % qs.len();
+        &qs[k]
+    };
     let crba_t = time_it(nb, per, || {
-        std::hint::black_box(crba(&m, &mut d, &q)[(0, 0)]);
+        std::hint::black_box(crba(&m, &mut d, next())[(0, 0)]);
     });
     let bias_t = time_it(nb, per, || {
-        dynamics::bias(&m, &mut d, &q, &qd, &mut out);
+        dynamics::bias(&m, &mut d, next(), &qd, &mut out);
         std::hint::black_box(out[1]);
     });
     let grav_t = time_it(nb, per, || {
-        dynamics::gravity(&m, &mut d, &q, &mut out);
+        dynamics::gravity(&m, &mut d, next(), &mut out);
         std::hint::black_box(out[1]);
     });
     let jac_t = time_it(nb, per, || {
-        std::hint::black_box(jacobian::frame_jacobian(&m, &mut d, &q, seg)[(0, 1)]);
+        std::hint::black_box(jacobian::frame_jacobian(&m, &mut d, next(), seg)[(0, 1)]);
     });
     let jd_t = time_it(nb, per, || {
-        std::hint::black_box(jacobian::frame_jdot_qdot(&m, &mut d, &q, &qd, seg)[0]);
+        std::hint::black_box(jacobian::frame_jdot_qdot(&m, &mut d, next(), &qd, seg)[0]);
     });
     let all_t = time_it(nb, per, || {
-        std::hint::black_box(jacobian::all_terms(&m, &mut d, &q, &qd, seg)[0]);
+        std::hint::black_box(jacobian::all_terms(&m, &mut d, next(), &qd, seg)[0]);
     });
-    std::hint::black_box(rnea(&m, &mut d, &q, &qd, &qd)[0]);
+    std::hint::black_box(rnea(&m, &mut d, next(), &qd, &qd)[0]);
     let mut ctrl = Controller::new(m.clone(), &sc.controller, seg, b.sensor_frame);
-    let meas = bench_measurements(&b, &q, &qd);
+    let mut meas = bench_measurements(&b, &BENCH_Q, &qd);
     let ctrl_t = time_it(nb, per, || {
+        meas.q.copy_from_slice(next());
         std::hint::black_box(ctrl.update(&meas).tau[1]);
     });
     // the bare engine step of the same world, both modes (robot at rest, no contact)

@@ -108,7 +108,51 @@ pub struct Controller {
     fric: [Real; 7],
     updates: u64,
     cond: Real,
+    /// First-order low-pass gains per update, `1 - exp(-2π f T)`, of the selection trigger
+    /// and of the disturbance observer (the rate is fixed, so computed once).
+    trigger_gain: Real,
+    dob_gain: Real,
     pub status: ControlStatus,
+}
+
+/// Solves `a x = b` for a 6×6 `a` by Gaussian elimination with partial pivoting, on the
+/// stack (nalgebra's generic LU with its permutation bookkeeping was a tenth of the
+/// controller update). `None` if a pivot is exactly zero, as nalgebra's `LU::solve`.
+pub fn solve6(a: &Matrix6<Real>, b: &Vector6<Real>) -> Option<Vector6<Real>> {
+    let mut m = [[0.0; 7]; 6];
+    for (r, row) in m.iter_mut().enumerate() {
+        for (c, v) in row.iter_mut().take(6).enumerate() {
+            *v = a[(r, c)];
+        }
+        row[6] = b[r];
+    }
+    for k in 0..6 {
+        let p = (k..6)
+            .max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))
+            .unwrap_or(k);
+        if m[p][k] == 0.0 {
+            return None;
+        }
+        m.swap(k, p);
+        let inv = 1.0 / m[k][k];
+        for i in k + 1..6 {
+            let f = m[i][k] * inv;
+            if f != 0.0 {
+                for c in k + 1..7 {
+                    m[i][c] -= f * m[k][c];
+                }
+            }
+        }
+    }
+    let mut x = Vector6::zeros();
+    for k in (0..6).rev() {
+        let mut acc = m[k][6];
+        for c in k + 1..6 {
+            acc -= m[k][c] * x[c];
+        }
+        x[k] = acc / m[k][k];
+    }
+    Some(x)
 }
 
 fn quat_err(q_d: &UnitQuaternion<Real>, q: &UnitQuaternion<Real>) -> V3 {
@@ -165,6 +209,9 @@ impl Controller {
             fric: [0.0; 7],
             updates: 0,
             cond: 1.0,
+            trigger_gain: 1.0
+                - (-std::f64::consts::TAU * cfg.selection.filter_hz / cfg.rate_hz).exp(),
+            dob_gain: 1.0 - (-std::f64::consts::TAU * cfg.dob_hz / cfg.rate_hz).exp(),
             status: ControlStatus::default(),
         }
     }
@@ -307,10 +354,7 @@ impl Controller {
         let vel_rel = vel - Vector6::new(v_Cc.x, v_Cc.y, v_Cc.z, 0.0, 0.0, 0.0);
         // 3. selection, eq. (16)-(18), triggered by the C.y force (low-passed)
         let f_trig = match (self.trigger, c.selection.filter_hz > 0.0) {
-            (Some(prev), true) => {
-                prev + (F_C[1] - prev)
-                    * (1.0 - (-std::f64::consts::TAU * c.selection.filter_hz * self.dt).exp())
-            }
+            (Some(prev), true) => prev + (F_C[1] - prev) * self.trigger_gain,
             _ => F_C[1],
         };
         self.trigger = Some(f_trig);
@@ -383,19 +427,18 @@ impl Controller {
         // (ẋ_k - ẋ_{k-1})/T - a_cmd,k-1 is the residual of eq. (9) on the mismatched model
         if c.dob_hz > 0.0 {
             if let Some(prev) = self.prev_twist {
-                let beta = 1.0 - (-std::f64::consts::TAU * c.dob_hz * self.dt).exp();
                 let r = (twist - prev) / self.dt - self.prev_a_cmd;
-                self.dob += (r - self.dob) * beta;
+                self.dob += (r - self.dob) * self.dob_gain;
             }
             self.prev_twist = Some(twist);
             a_W -= self.dob;
             self.prev_a_cmd = a_W;
         }
         // 5. eq. (13), damped least squares near singularities (the condition number from
-        // an SVD every 10th update: J changes little in 10 ms, and the SVD is the costliest
-        // step of the update)
+        // an SVD every 50th update: J changes little in 50 ms, at the placement's joint
+        // speeds of at most a few mrad, and one SVD costs about half an update)
         let rhs = a_W - jdqd;
-        if self.updates % 10 == 0 {
+        if self.updates % 50 == 0 {
             let sv = J.singular_values();
             self.cond = sv.max() / sv.min().max(1e-300);
         }
@@ -405,9 +448,9 @@ impl Controller {
         let u = if damped {
             let l2 = c.damping_lambda * c.damping_lambda;
             let jjt = J * J.transpose() + Matrix6::identity() * l2;
-            J.transpose() * jjt.lu().solve(&rhs).unwrap_or_else(Vector6::zeros)
+            J.transpose() * solve6(&jjt, &rhs).unwrap_or_else(Vector6::zeros)
         } else {
-            J.lu().solve(&rhs).unwrap_or_else(Vector6::zeros)
+            solve6(&J, &rhs).unwrap_or_else(Vector6::zeros)
         };
         // 6. eq. (9) with the model's D̂, Ĉq̇ + φ̂ (RNEA with q̈ = 0), F̂_v q̇, and -Jᵀ F
         self.model.friction(qd, &mut self.fric);
@@ -461,4 +504,40 @@ pub fn constraint_frame(tips_W: &[V3], p_T: &V3) -> (V3, Matrix3<Real>) {
     x.normalize_mut();
     let z = x.cross(&y);
     (p, Matrix3::from_columns(&[x, y, z]))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use rand::{Rng, SeedableRng};
+
+    /// `solve6` against nalgebra's LU on random and badly scaled 6×6 systems: the residual
+    /// `|A x - b|` within 1e-9 of `|A| |x|` (round-off of partial pivoting at these
+    /// condition numbers, below 1e6), and `None` exactly when a row is zero.
+    #[test]
+    fn solve6_matches_lu_and_reports_a_singular_matrix() {
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
+        for k in 0..500 {
+            let mut a = Matrix6::from_fn(|_, _| rng.random_range(-1.0..1.0));
+            if k % 5 == 0 {
+                // rows of the erector's J differ by 10³ (m/rad against rad/rad)
+                for c in 0..6 {
+                    a[(0, c)] *= 1e3;
+                }
+            }
+            let b = Vector6::from_fn(|_, _| rng.random_range(-10.0..10.0));
+            let x = solve6(&a, &b).expect("a random matrix is regular");
+            let y = a.lu().solve(&b).unwrap();
+            let scale = a.abs().max() * x.abs().max();
+            assert!((a * x - b).abs().max() < 1e-9 * scale, "residual, draw {k}");
+            assert!(
+                (x - y).abs().max() < 1e-6 * y.abs().max(),
+                "vs LU, draw {k}"
+            );
+        }
+        let mut a = Matrix6::<Real>::identity();
+        a.row_mut(4).fill(0.0);
+        assert!(solve6(&a, &Vector6::repeat(1.0)).is_none());
+        assert!(a.lu().solve(&Vector6::repeat(1.0)).is_none());
+    }
 }

@@ -17,7 +17,7 @@ pub fn crba<'a>(model: &RobotModel, data: &'a mut DynData, q: &[Real]) -> &'a DM
 pub fn crba_after_kinematics<'a>(model: &RobotModel, data: &'a mut DynData) -> &'a DMatrix<Real> {
     let n = model.nq();
     for b in 0..=n {
-        data.ic[b] = data.inertia[b];
+        data.ic[b] = data.inertia_o[b];
     }
     let locked = data.locked_leading.min(n);
     // Backward pass: composite inertia of each subtree, in its body's frame (not into the

@@ -16,7 +16,7 @@ pub mod spatial;
 use crate::model::{JointKind, RobotModel};
 use crate::Real;
 use nalgebra::{DMatrix, DVector};
-pub use spatial::{Force, Inertia, Motion, Xform};
+pub use spatial::{Force, Inertia, Motion, OriginInertia, Xform};
 
 /// Scratch and results of the algorithms, sized for one model.
 #[derive(Debug, Clone)]
@@ -29,10 +29,12 @@ pub struct DynData {
     pub v: Vec<Motion>,
     pub a: Vec<Motion>,
     pub f: Vec<Force>,
-    /// Composite inertias (CRBA) per body.
-    pub ic: Vec<Inertia>,
-    /// Body inertias in body frames (constant, from the model).
+    /// Composite inertias (CRBA) per body, about the body's origin.
+    pub ic: Vec<OriginInertia>,
+    /// Body inertias in body frames (constant, from the model), about the COM and (for the
+    /// CRBA) about the body's origin.
     pub inertia: Vec<Inertia>,
+    pub inertia_o: Vec<OriginInertia>,
     /// Joint motion subspace in the body frame.
     pub s: Vec<Motion>,
     /// RNEA output τ (n).
@@ -54,13 +56,16 @@ pub struct DynData {
     /// joints locked, like the controller with q0, needs only the rest, which is bit for bit
     /// the same either way. Default 0.
     pub locked_leading: usize,
+    /// The joint value `x_parent[i]` was computed for (bits; NaN = none yet): a joint whose
+    /// value is unchanged since the last call (a locked one, like q0) reuses its transform.
+    pub x_parent_q: Vec<u64>,
 }
 
 impl DynData {
     pub fn new(model: &RobotModel) -> Self {
         let n = model.nq();
         let nb = n + 1;
-        let inertia = model
+        let inertia: Vec<Inertia> = model
             .bodies
             .iter()
             .map(|b| Inertia {
@@ -69,6 +74,7 @@ impl DynData {
                 ic: b.inertia,
             })
             .collect();
+        let inertia_o = inertia.iter().map(OriginInertia::from_com).collect();
         let s = model
             .joints
             .iter()
@@ -89,8 +95,9 @@ impl DynData {
             v: vec![Motion::ZERO; nb],
             a: vec![Motion::ZERO; nb],
             f: vec![Force::ZERO; nb],
-            ic: vec![Inertia::ZERO; nb],
+            ic: vec![OriginInertia::ZERO; nb],
             inertia,
+            inertia_o,
             s,
             tau: DVector::zeros(n),
             mass_matrix: DMatrix::zeros(n, n),
@@ -110,6 +117,7 @@ impl DynData {
                 .map(|k| crba::is_ancestor(model, k / n.max(1), k % n.max(1)))
                 .collect(),
             locked_leading: 0,
+            x_parent_q: vec![Real::NAN.to_bits(); n],
         }
     }
 }

@@ -1,5 +1,5 @@
 //! Recursive Newton-Euler Algorithm: inverse dynamics (Featherstone 2008, §5.3, Table 5.1).
-use super::kinematics::joint_xform;
+use super::kinematics::{update_x_parent, update_x_world};
 use super::spatial::Motion;
 use super::DynData;
 use crate::model::RobotModel;
@@ -31,9 +31,8 @@ pub fn rnea<'a>(
     for i in 0..n {
         let b = i + 1;
         let p = model.joints[i].parent_body;
-        let x = joint_xform(model, &data.x_pj[i], i, q[i]);
-        data.x_parent[i] = x;
-        data.x_world[b] = data.x_world[p].compose(&x);
+        let x = update_x_parent(model, data, i, q[i]);
+        update_x_world(model, data, i, &x);
         let s = data.s[i];
         let vj = s.scale(qd[i]);
         let v = x.motion_to_child(&data.v[p]).add(&vj);

@@ -120,10 +120,9 @@ impl Xform {
     /// With `self = X_PC`: a motion given in P (at P's origin) expressed in C (at C's origin).
     #[inline]
     pub fn motion_to_child(&self, m: &Motion) -> Motion {
-        let rt = self.rot.transpose();
         Motion {
-            w: rt * m.w,
-            v: rt * (m.v + m.w.cross(&self.pos)),
+            w: self.rot.tr_mul(&m.w),
+            v: self.rot.tr_mul(&(m.v + m.w.cross(&self.pos))),
         }
     }
 
@@ -200,5 +199,67 @@ impl Inertia {
         let c = (self.c * self.m + o.c * o.m) / m;
         let ic = self.ic + shift(&(self.c - c)) * self.m + o.ic + shift(&(o.c - c)) * o.m;
         Inertia { m, c, ic }
+    }
+}
+
+/// A spatial inertia about the frame's origin: mass, first moment `h = m c` and rotational
+/// inertia `io` about the origin (all in the frame's axes). The CRBA's composite inertias
+/// use this form: adding two is a plain sum, where [`Inertia::add`] needs the combined COM
+/// and two parallel-axis shifts.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct OriginInertia {
+    pub m: Real,
+    pub h: V3,
+    pub io: M3,
+}
+
+impl OriginInertia {
+    pub const ZERO: OriginInertia = OriginInertia {
+        m: 0.0,
+        h: V3::new(0.0, 0.0, 0.0),
+        io: M3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
+    };
+
+    pub fn from_com(i: &Inertia) -> OriginInertia {
+        OriginInertia {
+            m: i.m,
+            h: i.c * i.m,
+            io: i.ic + shift(&i.c) * i.m,
+        }
+    }
+
+    /// Momentum `I * m` of a motion `(w, v)` (v of the origin): `(io w + h × v, m v + w × h)`.
+    #[inline]
+    pub fn mul(&self, mo: &Motion) -> Force {
+        Force {
+            n: self.io * mo.w + self.h.cross(&mo.v),
+            f: mo.v * self.m + mo.w.cross(&self.h),
+        }
+    }
+
+    /// With `x = X_PC` and `self` in C: the same inertia in P. With `g = R h`:
+    /// `io_P = R io Rᵀ + (2 g·p + m|p|²) 1 - (g pᵀ + p gᵀ) - m p pᵀ`, `h_P = g + m p`.
+    #[inline]
+    pub fn to_parent(&self, x: &Xform) -> OriginInertia {
+        let (r, p) = (&x.rot, &x.pos);
+        let g = r * self.h;
+        let mp = p * self.m;
+        let rir = r * self.io * r.transpose();
+        let d = 2.0 * g.dot(p) + mp.dot(p);
+        let gp = g * p.transpose();
+        OriginInertia {
+            m: self.m,
+            h: g + mp,
+            io: rir + M3::identity() * d - gp - gp.transpose() - mp * p.transpose(),
+        }
+    }
+
+    #[inline]
+    pub fn add(&self, o: &OriginInertia) -> OriginInertia {
+        OriginInertia {
+            m: self.m + o.m,
+            h: self.h + o.h,
+            io: self.io + o.io,
+        }
     }
 }
