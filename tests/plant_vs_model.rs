@@ -204,3 +204,58 @@ fn passive_undamped_engine_run_conserves_energy() {
         "energy error does not converge at first order: ratio {ratio}"
     );
 }
+
+/// The loader merges links on fixed and locked joints into one rapier body (10 links → 7
+/// for the erector). Against the per-link plant (`merge = false`: every link its own body,
+/// rapier's fixed multibody joints holding them), the same torques from the same state must
+/// give the same motion: both are the same rigid system, so only round-off may differ. A
+/// merged body with a wrong COM, inertia, collider or joint frame (a missing offset) moves
+/// differently at once (tried: 1% more inertia in every merged body gives |Δq| = 7.4e-8 rad
+/// after the first 1 ms step, and growing). Measured here: 5e-16 rad over 0.5 s.
+#[test]
+fn merged_and_per_link_plants_move_alike() {
+    let (m, robot) = load();
+    let mut rng = ChaCha8Rng::seed_from_u64(13);
+    let dt = 1e-3;
+    let mut worst: f64 = 0.0;
+    for q0 in [0.0, 0.9] {
+        let q = random_q(&m, &mut rng, q0);
+        let tau: Vec<f64> = (0..7)
+            .map(|k| {
+                if k == 0 {
+                    0.0
+                } else {
+                    rng.random_range(-3000.0..3000.0)
+                }
+            })
+            .collect();
+        let mut a = Plant::new_with(&m, Some(&robot), &[(0, q0)], dt, true);
+        let mut b = Plant::new_with(&m, Some(&robot), &[(0, q0)], dt, false);
+        assert!(a.world.bodies.len() < b.world.bodies.len());
+        for p in [&mut a, &mut b] {
+            p.set_state(&q, &[0.0, 0.05, -0.05, 0.02, 0.1, -0.1, 0.1]);
+            p.set_torques(&tau);
+        }
+        for step in 0..500 {
+            a.step();
+            b.step();
+            let (qa, qb) = (a.q(), b.q());
+            let e = qa
+                .iter()
+                .zip(&qb)
+                .map(|(x, y)| (x - y).abs())
+                .fold(0.0, f64::max);
+            worst = worst.max(e);
+            // 1e-9 rad: 10⁶ × the measured round-off, 1/70 of the 1% inertia error's first step
+            assert!(e < 1e-9, "q0 {q0}, step {step}: |Δq| {e}");
+            if step % 100 == 0 {
+                for l in 0..m.description.links.len() {
+                    let (xa, xb) = (a.link_pose(l), b.link_pose(l));
+                    let dp = (xa.translation.vector - xb.translation.vector).norm();
+                    assert!(dp < 1e-9, "link {l}, step {step}: {dp} m");
+                }
+            }
+        }
+    }
+    eprintln!("merged vs per-link plant: worst |Δq| {worst:.2e} over 0.5 s");
+}

@@ -389,7 +389,10 @@ impl RobotDescription {
 
 /// Mass properties (mass, COM, inertia about COM) of `b` placed by `x` into another frame,
 /// added to `acc`.
-fn add_mass(acc: &mut Body, mass: Real, com: &Vector3<Real>, inertia: &Matrix3<Real>, x: &Iso) {
+/// Adds a rigid mass (COM and inertia about it in its own frame, placed by `x` in `acc`'s
+/// frame) into `acc` (parallel-axis theorem). Used for fixed links merged into bodies, here
+/// and in the plant.
+pub fn add_mass(acc: &mut Body, mass: Real, com: &Vector3<Real>, inertia: &Matrix3<Real>, x: &Iso) {
     if mass == 0.0 {
         return;
     }

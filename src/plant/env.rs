@@ -85,6 +85,8 @@ pub struct Environment {
     pub pieces: usize,
     pub segment_link: usize,
     pub segment_body: RigidBodyHandle,
+    /// T in the segment body's frame.
+    pub segment_offset: Iso,
     pub segment_collider: ColliderHandle,
     segment_link_id: usize,
     pub ring: RingGeometry,
@@ -110,6 +112,8 @@ impl Environment {
         let pieces = sc.segment.pieces;
         let w = &mut plant.world;
         let segment_body = plant.link_bodies[segment_link];
+        // T in its body (the segment link may be merged into the wrist's body)
+        let segment_offset = plant.link_offsets[segment_link];
         let analytic_mode = sc.contact == ContactMode::Analytic;
         let env_groups = groups::RING | groups::TIPS;
         // analytic: no solver response between the segment and the ring/tips
@@ -121,6 +125,7 @@ impl Environment {
             }
         };
         let seg_col = ColliderBuilder::new(sector.compound(pieces))
+            .position(segment_offset.into())
             .density(0.0)
             .friction(sc.analytic.friction)
             .collision_groups(InteractionGroups::new(
@@ -136,7 +141,7 @@ impl Environment {
             .multibody_joints
             .get(MultibodyJointHandle(segment_body.0))
             .expect("segment link is in the multibody");
-        let X_WT0: Iso = (*w.bodies[segment_body].position()).into();
+        let X_WT0: Iso = Iso::from(*w.bodies[segment_body].position()) * segment_offset;
         // the ring: one fixed body, one compound collider of all its pieces
         let ring = scene::ring(&sc.ring, &sector, pieces, sc.robot.q0_rad, &X_WT0);
         // engine mode: the paper's mass-spring-damper environment, a ring body on an axial
@@ -258,6 +263,7 @@ impl Environment {
             pieces,
             segment_link,
             segment_body,
+            segment_offset,
             segment_collider,
             segment_link_id,
             ring,
@@ -275,7 +281,7 @@ impl Environment {
 
     /// Pose of the segment frame T in W.
     pub fn segment_pose(&self, plant: &Plant) -> Iso {
-        (*plant.world.bodies[self.segment_body].position()).into()
+        Iso::from(*plant.world.bodies[self.segment_body].position()) * self.segment_offset
     }
 
     /// Twist of the segment at its COM `[v; ω]` (W), from the multibody Jacobian (link

@@ -1,11 +1,12 @@
 //! The truth: a rapier3d-f64 reduced-coordinate multibody built by our own loader from the
 //! same validated URDF description the controller's model comes from.
 //!
-//! Every URDF link is its own rapier body (fixed URDF joints become fixed multibody joints),
-//! with the URDF inertial (full tensor, `<inertial><origin rpy>` applied) as its mass
-//! properties and zero-density colliders from `<collision>`. The root link is a fixed body at
-//! W. Joints given in `locked` (the spine rotation `q0` of a placement) are built as fixed
-//! joints at their value. Joint torques are applied as equal and opposite body torques
+//! Links joined by fixed URDF joints, and by joints given in `locked` (the spine rotation
+//! `q0` of a placement), are merged into one rapier body, as the model merges them; the body
+//! carries the URDF inertials of its links (full tensors, `<inertial><origin rpy>` applied)
+//! as its mass properties and zero-density colliders from their `<collision>`. The root link
+//! is a fixed body at W. [`Plant::new_with`] can instead make every link its own body with
+//! fixed multibody joints (the reference the merged loader is tested against). Joint torques are applied as equal and opposite body torques
 //! (revolute) or forces at one point (prismatic): rapier has no generalized-force API.
 //!
 //! This module and [`crate::scene`] are the only places that convert glam <-> nalgebra.
@@ -99,8 +100,12 @@ struct PlantJoint {
 /// The erector in rapier.
 pub struct Plant {
     pub world: World,
-    /// Rapier body of every URDF link (description order).
+    /// Rapier body of every URDF link (description order; links merged into a body share
+    /// its handle) and the link frame's placement in that body.
     pub link_bodies: Vec<RigidBodyHandle>,
+    pub link_offsets: Vec<Iso>,
+    /// Every rapier body of the robot, once.
+    bodies: Vec<RigidBodyHandle>,
     joints: Vec<PlantJoint>,
     multibody: MultibodyJointHandle,
     /// Commanded joint efforts (model joint order), applied at every step until changed.
@@ -166,29 +171,95 @@ fn geometry_shape(g: &urdf_rs::Geometry) -> Option<(SharedShape, Iso)> {
 impl Plant {
     /// Builds the multibody from the validated description `desc` (for its URDF collision
     /// geometry, `urdf` is the parsed file it came from; `None` = no robot colliders).
-    /// `locked` lists `(model joint index, value)` pairs built as fixed joints.
+    /// `locked` lists `(model joint index, value)` pairs held at their value. Links on fixed
+    /// (and locked) joints are merged into their parent's body, as the model does: see
+    /// [`Plant::new_with`].
     pub fn new(
         model: &RobotModel,
         urdf: Option<&urdf_rs::Robot>,
         locked: &[(usize, Real)],
         dt: Real,
     ) -> Plant {
+        Plant::new_with(model, urdf, locked, dt, true)
+    }
+
+    /// As [`Plant::new`]; `merge = false` makes every URDF link its own rapier body, joined
+    /// to its parent by a fixed multibody joint where the URDF joint is fixed or locked (the
+    /// loader's reference: the merged plant must move as this one does, tested). Merging
+    /// takes the paper erector's multibody from 10 links to 7: rapier's mass matrix, its
+    /// Jacobians and forward kinematics cost per link.
+    pub fn new_with(
+        model: &RobotModel,
+        urdf: Option<&urdf_rs::Robot>,
+        locked: &[(usize, Real)],
+        dt: Real,
+        merge: bool,
+    ) -> Plant {
         let desc: &RobotDescription = &model.description;
+        let nl = desc.links.len();
         let mut world = World::new(dt);
-        let mut link_bodies = vec![RigidBodyHandle::invalid(); desc.links.len()];
+        // the link that heads each link's body, and the link's frame in that body
+        let mut host: Vec<usize> = (0..nl).collect();
+        let mut x_in: Vec<Iso> = vec![Iso::identity(); nl];
+        // per URDF joint: its model joint index (movable ones) and the locked value
+        let mut joint_k = vec![None; desc.joints.len()];
+        let mut joint_lock = vec![None; desc.joints.len()];
+        let mut k = 0;
+        for (ji, j) in desc.joints.iter().enumerate() {
+            if j.kind != JointKind::Fixed {
+                joint_k[ji] = Some(k);
+                joint_lock[ji] = locked.iter().find(|(i, _)| *i == k).map(|(_, v)| *v);
+                k += 1;
+            }
+            let rigid = j.kind == JointKind::Fixed || joint_lock[ji].is_some();
+            if merge && rigid {
+                let motion = match (joint_k[ji], joint_lock[ji]) {
+                    (Some(k), Some(v)) => model.joint_motion(k, v),
+                    _ => Iso::identity(),
+                };
+                host[j.child] = host[j.parent];
+                x_in[j.child] = x_in[j.parent] * j.origin * motion;
+            }
+        }
+        // one rapier body per host link, with the mass of every link it carries
+        let mut carried: Vec<crate::model::Body> = desc
+            .links
+            .iter()
+            .map(|l| crate::model::Body {
+                name: l.name.clone(),
+                mass: 0.0,
+                com: Vector3::zeros(),
+                inertia: Matrix3::zeros(),
+            })
+            .collect();
         for (l, spec) in desc.links.iter().enumerate() {
+            crate::model::add_mass(
+                &mut carried[host[l]],
+                spec.mass,
+                &spec.com,
+                &spec.inertia,
+                &x_in[l],
+            );
+        }
+        let mut link_bodies = vec![RigidBodyHandle::invalid(); nl];
+        let mut bodies = Vec::new();
+        for l in 0..nl {
+            if host[l] != l {
+                continue;
+            }
             let builder = if l == desc.root {
                 RigidBodyBuilder::fixed()
             } else {
+                let c = &carried[l];
                 RigidBodyBuilder::dynamic()
                     .can_sleep(false)
-                    .additional_mass_properties(mass_properties(
-                        spec.mass,
-                        &spec.com,
-                        &spec.inertia,
-                    ))
+                    .additional_mass_properties(mass_properties(c.mass, &c.com, &c.inertia))
             };
             link_bodies[l] = world.bodies.insert(builder);
+            bodies.push(link_bodies[l]);
+        }
+        for l in 0..nl {
+            link_bodies[l] = link_bodies[host[l]];
         }
         // colliders from <collision>, robot group, no density
         if let Some(robot) = urdf {
@@ -198,12 +269,14 @@ impl Plant {
                 for c in &link.collision {
                     if let Some((shape, local)) = geometry_shape(&c.geometry) {
                         let o = &c.origin;
-                        let x = Iso::from_parts(
-                            nalgebra::Translation3::new(o.xyz.0[0], o.xyz.0[1], o.xyz.0[2]),
-                            nalgebra::UnitQuaternion::from_euler_angles(
-                                o.rpy.0[0], o.rpy.0[1], o.rpy.0[2],
-                            ),
-                        ) * local;
+                        let x = x_in[l]
+                            * Iso::from_parts(
+                                nalgebra::Translation3::new(o.xyz.0[0], o.xyz.0[1], o.xyz.0[2]),
+                                nalgebra::UnitQuaternion::from_euler_angles(
+                                    o.rpy.0[0], o.rpy.0[1], o.rpy.0[2],
+                                ),
+                            )
+                            * local;
                         let col = ColliderBuilder::new(shape)
                             .density(0.0)
                             .position(pose(&x))
@@ -221,67 +294,58 @@ impl Plant {
         }
         let mut joints = Vec::new();
         let mut multibody = None;
-        let mut k = 0;
-        for j in &desc.joints {
+        for (ji, j) in desc.joints.iter().enumerate() {
             let (parent, child) = (link_bodies[j.parent], link_bodies[j.child]);
-            let lock = if j.kind == JointKind::Fixed {
-                None
-            } else {
-                locked.iter().find(|(i, _)| *i == k).map(|(_, v)| *v)
-            };
-            let data: GenericJoint = match (j.kind, lock) {
-                (JointKind::Fixed, _) => FixedJointBuilder::new()
-                    .local_frame1(pose(&j.origin))
-                    .local_frame2(Pose::IDENTITY)
-                    .contacts_enabled(false)
-                    .build()
-                    .into(),
-                (kind, Some(v)) => {
-                    let motion = model.joint_motion(k, v);
-                    let _ = kind;
-                    FixedJointBuilder::new()
-                        .local_frame1(pose(&(j.origin * motion)))
+            let lock = joint_lock[ji];
+            if host[j.child] == j.child {
+                // the child heads its own body: a multibody joint from the parent's body
+                let x_pj = x_in[j.parent] * j.origin;
+                let data: GenericJoint = match (j.kind, lock, joint_k[ji]) {
+                    (JointKind::Fixed, _, _) => FixedJointBuilder::new()
+                        .local_frame1(pose(&x_pj))
                         .local_frame2(Pose::IDENTITY)
                         .contacts_enabled(false)
                         .build()
-                        .into()
-                }
-                (kind, None) => {
-                    let r = Iso::from_parts(nalgebra::Translation3::identity(), x_to(&j.axis));
-                    let (mask, axis) = if kind == JointKind::Revolute {
-                        (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX)
-                    } else {
-                        (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX)
-                    };
-                    let mut b = GenericJointBuilder::new(mask)
-                        .local_frame1(pose(&(j.origin * r)))
-                        .local_frame2(pose(&r))
-                        .contacts_enabled(false);
-                    if !j.continuous && j.lower.is_finite() && j.upper.is_finite() {
-                        b = b.limits(axis, [j.lower, j.upper]);
+                        .into(),
+                    (_, Some(v), Some(k)) => FixedJointBuilder::new()
+                        .local_frame1(pose(&(x_pj * model.joint_motion(k, v))))
+                        .local_frame2(Pose::IDENTITY)
+                        .contacts_enabled(false)
+                        .build()
+                        .into(),
+                    (kind, _, _) => {
+                        let r = Iso::from_parts(nalgebra::Translation3::identity(), x_to(&j.axis));
+                        let (mask, axis) = if kind == JointKind::Revolute {
+                            (JointAxesMask::LOCKED_REVOLUTE_AXES, JointAxis::AngX)
+                        } else {
+                            (JointAxesMask::LOCKED_PRISMATIC_AXES, JointAxis::LinX)
+                        };
+                        let mut b = GenericJointBuilder::new(mask)
+                            .local_frame1(pose(&(x_pj * r)))
+                            .local_frame2(pose(&r))
+                            .contacts_enabled(false);
+                        if !j.continuous && j.lower.is_finite() && j.upper.is_finite() {
+                            b = b.limits(axis, [j.lower, j.upper]);
+                        }
+                        b.build()
                     }
-                    b.build()
-                }
-            };
-            let h = world
-                .multibody_joints
-                .insert(parent, child, data, true)
-                .expect("validated tree: each link has one parent");
-            multibody.get_or_insert(h);
+                };
+                let h = world
+                    .multibody_joints
+                    .insert(parent, child, data, true)
+                    .expect("validated tree: each link has one parent");
+                multibody.get_or_insert(h);
+            }
             if j.kind != JointKind::Fixed {
                 joints.push(PlantJoint {
                     kind: j.kind,
                     child,
                     parent,
                     axis: j.axis,
-                    link_id: if lock.is_some() {
-                        None
-                    } else {
-                        Some(h.0.into_raw_parts().0 as usize)
-                    },
+                    // the rapier link id is read below, once the multibody is complete
+                    link_id: lock.is_none().then_some(usize::MAX),
                     locked_value: lock.unwrap_or(0.0),
                 });
-                k += 1;
             }
         }
         assert_eq!(
@@ -320,6 +384,8 @@ impl Plant {
         let mut plant = Plant {
             world,
             link_bodies,
+            link_offsets: x_in,
+            bodies,
             joints,
             multibody,
             tau: vec![0.0; n],
@@ -417,12 +483,13 @@ impl Plant {
 
     /// World pose of URDF link `l` (description index).
     pub fn link_pose(&self, l: usize) -> Isometry3<Real> {
-        (*self.world.bodies[self.link_bodies[l]].position()).into()
+        let x: Isometry3<Real> = (*self.world.bodies[self.link_bodies[l]].position()).into();
+        x * self.link_offsets[l]
     }
 
     /// Applies the commanded efforts as body forces (reset first: rapier keeps user forces).
     pub fn apply_torques(&mut self) {
-        for h in &self.link_bodies {
+        for h in &self.bodies {
             let b = &mut self.world.bodies[*h];
             b.reset_forces(false);
             b.reset_torques(false);
