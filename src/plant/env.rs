@@ -102,6 +102,8 @@ pub struct Environment {
     faults: crate::scenario::Faults,
     /// Per-source reports of the last step: `[ring, acting tips...]`.
     pub sources: Vec<ContactSource>,
+    /// Scratch of `read_engine_contacts`, one per source.
+    acc: Vec<Accum>,
 }
 
 impl Environment {
@@ -275,6 +277,7 @@ impl Environment {
             face_points_T,
             cyl: sc.cylinders.clone(),
             faults: sc.faults.clone(),
+            acc: vec![Accum::default(); sources.len()],
             sources,
         }
     }
@@ -490,7 +493,8 @@ impl Environment {
             ring.add(p, f, delta);
         }
         self.sources[0] = ring.finish();
-        for (s, &k) in self.acting.clone().iter().enumerate() {
+        for s in 0..self.acting.len() {
+            let k = self.acting[s];
             let mut acc = Accum::default();
             let tip_near = self.near(plant, self.tips[k].collider);
             if let Some((delta, n_out, q)) = tip_near
@@ -520,7 +524,10 @@ impl Environment {
     /// the penetrations by the same parry probes as the analytic mode.
     pub fn read_engine_contacts(&mut self, plant: &Plant) {
         let dt = plant.world.params.dt;
-        let mut acc: Vec<Accum> = vec![Accum::default(); self.sources.len()];
+        // the scratch of the last step (no allocation per step)
+        let mut acc = std::mem::take(&mut self.acc);
+        acc.clear();
+        acc.resize(self.sources.len(), Accum::default());
         for pair in plant
             .world
             .narrow_phase
@@ -586,9 +593,10 @@ impl Environment {
                 acc[1 + s].deepest = q;
             }
         }
-        for (s, a) in acc.into_iter().enumerate() {
+        for (s, a) in acc.iter().enumerate() {
             self.sources[s] = a.finish();
         }
+        self.acc = acc;
     }
 
     fn source_of(&self, c: ColliderHandle) -> Option<usize> {
@@ -651,7 +659,7 @@ fn friction(mu: Real, fnorm: Real, v_rel: &V3, n_out: &V3) -> V3 {
 }
 
 /// Force-weighted accumulation of a source's contact points.
-#[derive(Debug, Clone, Default)]
+#[derive(Debug, Clone, Copy, Default)]
 struct Accum {
     f: V3,
     moment_point: V3,
@@ -675,7 +683,7 @@ impl Accum {
             self.have_deepest = true;
         }
     }
-    fn finish(self) -> ContactSource {
+    fn finish(&self) -> ContactSource {
         let point = if self.weight > 0.0 {
             self.moment_point / self.weight
         } else {
