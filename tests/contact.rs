@@ -254,3 +254,50 @@ fn tips_press_segment_on_ring_both_modes_agree() {
         a.1
     );
 }
+
+/// The probes decide "ring material here" by the half-space test of the ring's convex
+/// pieces (`Environment::ring_contains`) instead of parry's GJK `contains_point` on the ring
+/// compound. The two must agree on every point not within 1 µm of the ring's surface (a
+/// point that close can go either way by round-off): 20 000 random points in and around
+/// the pieces (their joint gaps included), on a misaligned ring so no face is axis-aligned.
+#[test]
+fn ring_half_space_test_agrees_with_parry() {
+    use rand::{Rng, SeedableRng};
+    use rapier3d_f64::prelude::*;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
+    let sc = erector::scenario::load_scenario(
+        path.as_ref(),
+        &["ring.rot_x_rad=0.05".into(), "ring.rot_z_rad=-0.03".into()],
+    )
+    .unwrap();
+    let b = sim::build(&sc, &sim::setup::resolve_urdf(&sc, path.as_ref())).unwrap();
+    let col = &b.plant.world.colliders[b.env.ring_collider];
+    let x_wr = *b.plant.world.bodies[b.env.ring_body].position();
+    let aabb = col.compute_aabb();
+    let (lo, hi) = (aabb.mins, aabb.maxs);
+    let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
+    let (mut inside, mut outside, mut near) = (0, 0, 0);
+    for _ in 0..20_000 {
+        let p = nalgebra::Vector3::new(
+            rng.random_range(lo.x - 0.05..hi.x + 0.05),
+            rng.random_range(lo.y - 0.05..hi.y + 0.05),
+            rng.random_range(lo.z - 0.05..hi.z + 0.05),
+        );
+        let pv = rapier3d_f64::math::Vector::new(p.x, p.y, p.z);
+        let proj = col.shape().project_point(col.position(), pv, false);
+        if (proj.point - pv).length() < 1e-6 {
+            near += 1;
+            continue;
+        }
+        let want = col.shape().contains_point(col.position(), pv);
+        assert_eq!(b.env.ring_contains(&x_wr, &p), want, "at {p:?}");
+        if want {
+            inside += 1;
+        } else {
+            outside += 1;
+        }
+    }
+    eprintln!("{inside} inside, {outside} outside, {near} within 1 µm");
+    // the ring fills a few % of its bounding box: both answers must be well represented
+    assert!(inside > 200 && outside > 200, "{inside} inside, {outside} outside");
+}

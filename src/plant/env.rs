@@ -92,7 +92,9 @@ pub struct Environment {
     pub ring: RingGeometry,
     pub ring_body: RigidBodyHandle,
     pub ring_collider: ColliderHandle,
-    ring_shape: SharedShape,
+    /// The ring's pieces as half-space sets in the ring body's frame (the probes' test of
+    /// ring material, see [`Environment::ring_contains`]).
+    ring_cells: Vec<HalfSpaces>,
     pub tips: Vec<Tip>,
     /// Indices in `tips` of the cylinders that act on the segment.
     pub acting: Vec<usize>,
@@ -184,6 +186,11 @@ impl Environment {
         for p in &ring.pieces {
             parts.push((Pose::from(p.X_RP), p.shape.clone()));
         }
+        let ring_cells = ring
+            .pieces
+            .iter()
+            .map(|p| HalfSpaces::of(&p.X_RP, &p.shape))
+            .collect();
         let ring_shape = SharedShape::compound(parts);
         let ring_col = ColliderBuilder::new(ring_shape.clone())
             .density(0.0)
@@ -271,7 +278,7 @@ impl Environment {
             ring,
             ring_body,
             ring_collider,
-            ring_shape,
+            ring_cells,
             tips,
             acting,
             face_points_T,
@@ -408,11 +415,20 @@ impl Environment {
             }
             // the point's foot just behind the face must be ring material
             let foot = p + n_r * (1e-6 - depth.min(0.0));
-            if !self.ring_shape.contains_point(&x_wr, v(&foot)) {
+            if !self.ring_contains(&x_wr, &foot) {
                 continue;
             }
             f(p, depth, -n_r);
         }
+    }
+
+    /// Whether the ring (body pose `x_wr`) has material at `p` (W): the half-space test of
+    /// its convex pieces, which is what parry's `contains_point` on the ring compound
+    /// decides (tested equal away from the surface), at a fraction of its GJK's cost.
+    pub fn ring_contains(&self, x_wr: &Pose, p: &V3) -> bool {
+        let x: Iso = (*x_wr).into();
+        let p_r = x.inverse_transform_point(&Point3::from(*p)).coords;
+        self.ring_cells.iter().any(|c| c.contains(&p_r))
     }
 
     /// Penetration of tip `k`'s ball into the segment: (delta, n_out on the segment, point on
@@ -656,6 +672,48 @@ fn friction(mu: Real, fnorm: Real, v_rel: &V3, n_out: &V3) -> V3 {
     }
     // tanh regularization over 1 mm/s
     -vt / s * mu * fnorm * (s / 1e-3).tanh()
+}
+
+/// A convex piece as the intersection of its faces' half-spaces `n·p <= d` (and its
+/// bounding box), in the frame it was placed in.
+#[derive(Debug, Clone)]
+struct HalfSpaces {
+    lo: V3,
+    hi: V3,
+    planes: Vec<(V3, Real)>,
+}
+
+impl HalfSpaces {
+    /// From a convex polyhedron placed by `x`: each face's outward normal, and as its offset
+    /// the largest `n·p` over the vertices (the face's own plane).
+    fn of(x: &Iso, shape: &SharedShape) -> HalfSpaces {
+        let poly = shape
+            .as_convex_polyhedron()
+            .expect("ring pieces are convex hulls");
+        let pts: Vec<V3> = poly
+            .points()
+            .iter()
+            .map(|p| x.transform_point(&Point3::from(n(*p))).coords)
+            .collect();
+        let planes = poly
+            .faces()
+            .iter()
+            .map(|f| {
+                let nrm = x.rotation * n(f.normal);
+                let d = pts.iter().map(|p| nrm.dot(p)).fold(Real::MIN, Real::max);
+                (nrm, d)
+            })
+            .collect();
+        let lo = pts.iter().fold(V3::repeat(Real::MAX), |a, p| a.inf(p));
+        let hi = pts.iter().fold(V3::repeat(Real::MIN), |a, p| a.sup(p));
+        HalfSpaces { lo, hi, planes }
+    }
+
+    #[inline]
+    fn contains(&self, p: &V3) -> bool {
+        (0..3).all(|k| p[k] >= self.lo[k] && p[k] <= self.hi[k])
+            && self.planes.iter().all(|(nrm, d)| nrm.dot(p) <= *d)
+    }
 }
 
 /// Force-weighted accumulation of a source's contact points.
