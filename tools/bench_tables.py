@@ -59,6 +59,7 @@ configs = [
     ("4 iterations, 8 pieces", ["sim.solver_iterations=4", "segment.pieces=8"]),
     ("1 iteration, 8 pieces (paper.toml now)", []),
     ("1 iteration, 8 pieces, dt 2 ms, 500 Hz controller", ["sim.dt_s=0.002", "controller.rate_hz=500"]),
+    ("2 iterations, 8 pieces, dt 2 ms, 500 Hz controller", ["sim.dt_s=0.002", "controller.rate_hz=500", "sim.solver_iterations=2"]),
 ]
 for ci, (name, kv) in enumerate(configs):
     l = loop(kv)
@@ -77,6 +78,7 @@ for ci, (name, kv) in enumerate(configs):
                engine_us_per_ms=l["engine_us_per_sim_ms_engine"],
                paper_pass=p["pass"], paper_align_nm=p["torque_x_align_mean_nm"],
                paper_peak_nm=p["torque_x_peak_nm"], paper_angle_mrad=p["face_angle_final_rad"] * 1e3,
+               paper_force_std_n=p["force_y_std_n"], paper_inplane_mm=p["inplane_error_final_m"] * 1e3,
                mc_passed=m["passed"], mc_runs=m["runs"], mc_force_spread=spread,
                mc_peak_max_nm=met["torque_x_peak_nm"]["max"], mc_wall_s=wall)
     out["configs"].append(row)
@@ -99,10 +101,10 @@ for n in [10, 50, 200]:
     print(out["mc"][-1], file=sys.stderr)
 json.dump(out, open("results/bench_tables.json", "w"), indent=1)
 
-print("| configuration | µs per simulated ms (loop / inside the engine) | paper run: pass, τx align / raw peak, face angle | Monte Carlo 50: passed, force spread, max raw τx peak |")
+print("| configuration | µs per simulated ms (loop / inside the engine) | paper run: pass, τx align / raw peak, face angle, C.y force std while pushed, in-plane error | Monte Carlo 50: passed, force spread, max raw τx peak |")
 print("|---|---|---|---|")
 for r in out["configs"]:
-    print(f"| {r['name']} | {r['loop_us_per_ms']:.1f} / {r['engine_us_per_ms']:.1f} | {'yes' if r['paper_pass'] else 'no'}, {r['paper_align_nm']:.0f} / {r['paper_peak_nm']:.0f} N m, {r['paper_angle_mrad']:.2f} mrad | {r['mc_passed']}/{r['mc_runs']}, {100*r['mc_force_spread']:.2f}%, {r['mc_peak_max_nm']:.0f} N m |")
+    print(f"| {r['name']} | {r['loop_us_per_ms']:.1f} / {r['engine_us_per_ms']:.1f} | {'yes' if r['paper_pass'] else 'no'}, {r['paper_align_nm']:.0f} / {r['paper_peak_nm']:.0f} N m, {r['paper_angle_mrad']:.2f} mrad, {r['paper_force_std_n']:.1f} N, {r['paper_inplane_mm']:.1f} mm | {r['mc_passed']}/{r['mc_runs']}, {100*r['mc_force_spread']:.2f}%, {r['mc_peak_max_nm']:.0f} N m |")
 print()
 print("| segment pieces | engine loop µs/ms (inside world.step) | analytic loop µs/ms |")
 print("|---|---|---|")
