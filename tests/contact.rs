@@ -299,5 +299,8 @@ fn ring_half_space_test_agrees_with_parry() {
     }
     eprintln!("{inside} inside, {outside} outside, {near} within 1 µm");
     // the ring fills a few % of its bounding box: both answers must be well represented
-    assert!(inside > 200 && outside > 200, "{inside} inside, {outside} outside");
+    assert!(
+        inside > 200 && outside > 200,
+        "{inside} inside, {outside} outside"
+    );
 }

@@ -259,3 +259,84 @@ fn merged_and_per_link_plants_move_alike() {
     }
     eprintln!("merged vs per-link plant: worst |Δq| {worst:.2e} over 0.5 s");
 }
+
+/// Rapier's limit constraints are kept only for joints within a margin of a limit
+/// (`Plant::activate_limits`). Driving the slide (q3) into its upper limit with a constant
+/// force, the arm must move bit for bit as with every limit always on, and the limit must
+/// hold (it stops the slide within 2 mm: rapier's soft limit at the push of 20 kN).
+#[test]
+fn limit_active_set_moves_bit_for_bit_as_all_limits_on_and_holds_the_limit() {
+    let (m, robot) = load();
+    let dt = 1e-3;
+    let upper = m.joints[3].upper;
+    let mut runs = Vec::new();
+    for active_set in [true, false] {
+        let mut p = Plant::new(&m, Some(&robot), &[(0, 0.0)], dt);
+        p.limit_active_set = active_set;
+        p.world.gravity = rapier3d_f64::math::Vector::new(0.0, 0.0, 0.0);
+        let mut q = vec![0.0; 7];
+        q[3] = upper - 0.02;
+        p.set_state(&q, &[0.0; 7]);
+        let mut tau = [0.0; 7];
+        tau[3] = 2e4;
+        p.set_torques(&tau);
+        let mut traj = Vec::new();
+        for _ in 0..500 {
+            p.step();
+            traj.push(
+                p.q()
+                    .iter()
+                    .chain(p.qd().iter())
+                    .map(|v| v.to_bits())
+                    .collect::<Vec<_>>(),
+            );
+        }
+        runs.push(traj);
+    }
+    // bit for bit: (an active set evaluated only at the step's start, without the margin,
+    // was tried and fails here: the slide crosses its limit within a step, and rapier
+    // holds it in that step)
+    assert!(runs[0] == runs[1], "the active set changed the motion");
+    let q3: Vec<f64> = runs[0].iter().map(|s| f64::from_bits(s[3])).collect();
+    let peak = q3.iter().cloned().fold(f64::MIN, f64::max);
+    eprintln!(
+        "slide pushed into its limit {upper}: peak {peak}, final {}",
+        q3[499]
+    );
+    assert!(
+        peak > upper - 1e-4,
+        "the slide must reach its limit: peak {peak}"
+    );
+    assert!(
+        peak < upper + 2e-3,
+        "the limit must hold: peak {peak} vs {upper}"
+    );
+}
+
+/// The paper run's trace is byte-identical with the limit active set and with every limit
+/// on (the arm stays far inside its limits: the left-out constraints could only apply zero).
+#[test]
+fn limit_active_set_leaves_the_paper_trace_byte_identical() {
+    use erector::sim;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
+    let sc = erector::scenario::load_scenario(path.as_ref(), &[]).unwrap();
+    let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
+    let dir = std::env::temp_dir().join(format!("erector-limits-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let mut bytes = Vec::new();
+    for active_set in [true, false] {
+        let mut b = sim::build(&sc, &urdf).unwrap();
+        b.plant.limit_active_set = active_set;
+        let f = dir.join(format!("{active_set}.csv"));
+        let mut tw =
+            erector::trace::TraceWriter::create(&f, &sim::run::trace_header(b.env.acting.len()))
+                .unwrap();
+        let r = sim::run::run(&mut b, Some(&mut tw), |_| {}).unwrap();
+        tw.finish().unwrap();
+        assert!(r.summary.pass, "the paper run passes");
+        bytes.push(std::fs::read(&f).unwrap());
+    }
+    let _ = std::fs::remove_dir_all(&dir);
+    assert!(bytes[0].len() > 1_000_000);
+    assert!(bytes[0] == bytes[1], "traces differ");
+}

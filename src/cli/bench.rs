@@ -75,6 +75,9 @@ pub struct Bench {
     pub controller_update: Stat,
     pub plant_step_engine: Stat,
     pub plant_step_analytic: Stat,
+    /// The erector's multibody alone (no segment collider, ring or cylinders), at rest
+    /// without gravity: DESIGN §9's reference figure is of this kind.
+    pub plant_step_arm_only: Stat,
     pub loop_us_per_sim_ms_engine: f64,
     pub loop_us_per_sim_ms_analytic: f64,
     /// Of the loop's time, the part inside the engine's own step (`world.step()`), in the
@@ -181,10 +184,26 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         let mut s = sc.clone();
         s.contact = mode;
         let mut bb = sim::build(&s, &urdf).map_err(|e| super::InputError(e.to_string()))?;
+        bb.plant.activate_limits(); // as every loop step does (the arm is inside its limits)
         Ok(time_it(50, 40, || bb.plant.world.step()))
     };
     let pse = step_t(ContactMode::Engine)?;
     let psa = step_t(ContactMode::Analytic)?;
+    let psr = {
+        let robot = crate::model::read_urdf(&urdf).map_err(|e| super::InputError(e.to_string()))?;
+        let mut p = crate::plant::Plant::new(
+            &b.nominal,
+            Some(&robot),
+            &[(0, sc.robot.q0_rad)],
+            sc.sim.dt_s,
+        );
+        p.world.params.num_solver_iterations = sc.sim.solver_iterations.max(1);
+        p.world.gravity = rapier3d_f64::math::Vector::new(0.0, 0.0, 0.0);
+        let mut q = vec![sc.robot.q0_rad];
+        q.extend_from_slice(&sc.robot.q_start);
+        p.set_state(&q, &[0.0; 7]);
+        time_it(50, 40, || p.step())
+    };
     // whole paper run (the best of three: the VM's neighbours only ever add time), without
     // and with its trace; the engine's own share measured inside the same run
     let whole = |mode: ContactMode, traced: bool| -> anyhow::Result<(f64, f64, usize)> {
@@ -260,6 +279,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         controller_update: ctrl_t,
         plant_step_engine: pse,
         plant_step_analytic: psa,
+        plant_step_arm_only: psr,
         loop_us_per_sim_ms_engine: we * 1e6 / sim_ms(ne),
         loop_us_per_sim_ms_analytic: wa * 1e6 / sim_ms(na),
         engine_us_per_sim_ms_engine: ee * 1e6 / sim_ms(ne),
@@ -292,6 +312,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         s("controller update", &bench.controller_update);
         s("plant step, engine", &bench.plant_step_engine);
         s("plant step, analytic", &bench.plant_step_analytic);
+        s("plant step, arm alone", &bench.plant_step_arm_only);
         println!(
             "  full loop: {:.1} µs per simulated ms (engine; {:.1} with the trace), {:.1} (analytic)",
             bench.loop_us_per_sim_ms_engine,

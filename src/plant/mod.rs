@@ -108,6 +108,9 @@ pub struct Plant {
     bodies: Vec<RigidBodyHandle>,
     joints: Vec<PlantJoint>,
     multibody: MultibodyJointHandle,
+    /// Keep rapier's joint-limit constraints only for joints past their limits (see
+    /// [`Plant::activate_limits`]); `false` leaves every limit on, as built. Default true.
+    pub limit_active_set: bool,
     /// Commanded joint efforts (model joint order), applied at every step until changed.
     tau: Vec<Real>,
 }
@@ -388,6 +391,7 @@ impl Plant {
             bodies,
             joints,
             multibody,
+            limit_active_set: true,
             tau: vec![0.0; n],
         };
         plant.refresh_mass_properties();
@@ -512,6 +516,47 @@ impl Plant {
                     self.world.bodies[pj.child].add_force_at_point(a, p, false);
                     self.world.bodies[pj.parent].add_force_at_point(-a, p, false);
                 }
+            }
+        }
+        self.activate_limits();
+    }
+
+    /// Rapier builds a limit constraint for every limited joint at every step (each with a
+    /// solve of the mass matrix), with zero impulse bounds unless the joint is past the
+    /// limit where rapier evaluates it (within the step: a joint that crosses its limit
+    /// during a step is already held in that step). Only joints within a margin of a limit
+    /// keep their limit axis here, the margin being 10 mm (or mrad) plus four steps of
+    /// their current motion: the constraints that can act are the same, the others are
+    /// not built (bit for bit the same motion, tested on a joint driven into its limit and
+    /// on the paper run's trace). Called by [`Plant::apply_torques`].
+    pub fn activate_limits(&mut self) {
+        if !self.limit_active_set {
+            return;
+        }
+        let dt = self.world.params.dt;
+        let (mb, _) = self.world.multibody_joints.get_mut(self.multibody).unwrap();
+        for pj in &self.joints {
+            let Some(id) = pj.link_id else { continue };
+            let axis = if pj.kind == JointKind::Revolute {
+                JointAxis::AngX
+            } else {
+                JointAxis::LinX
+            };
+            let i = axis as usize;
+            let joint = &mut mb.link_mut(id).unwrap().joint;
+            let lim = joint.data.limits[i];
+            if lim.min == -Real::MAX && lim.max == Real::MAX {
+                continue; // never limited (continuous, or no finite URDF limits)
+            }
+            let c = joint.coords()[i];
+            let v = mb.generalized_velocity()[mb.link(id).unwrap().assembly_id()];
+            let margin = 0.01 + 4.0 * v.abs() * dt;
+            let joint = &mut mb.link_mut(id).unwrap().joint;
+            let mask: JointAxesMask = axis.into();
+            if c < lim.min + margin || c > lim.max - margin {
+                joint.data.limit_axes.insert(mask);
+            } else {
+                joint.data.limit_axes.remove(mask);
             }
         }
     }
