@@ -59,6 +59,7 @@ fn kernels(c: &mut Criterion) {
         })
     });
     let mut bb = sim::build(&sc, &urdf).expect("build");
+    bb.plant.activate_limits(); // as every loop step does
     c.bench_function("bare engine step (rest, no contact)", |bch| {
         bch.iter(|| bb.plant.world.step())
     });
