@@ -29,6 +29,19 @@ fn random_q(m: &RobotModel, rng: &mut ChaCha8Rng, q0: f64) -> Vec<f64> {
     q
 }
 
+/// Random efforts in ±`max` on the movable joints, 0 on the locked q0.
+fn random_tau(rng: &mut ChaCha8Rng, max: f64) -> Vec<f64> {
+    (0..7)
+        .map(|k| {
+            if k == 0 {
+                0.0
+            } else {
+                rng.random_range(-max..max)
+            }
+        })
+        .collect()
+}
+
 #[test]
 fn every_link_pose_matches_our_forward_kinematics() {
     let (m, robot) = load();
@@ -89,15 +102,7 @@ fn engine_acceleration_from_rest_matches_model() {
     for trial in 0..8 {
         let q0 = [0.0, 0.5, -1.0, 2.5][trial % 4];
         let q = random_q(&m, &mut rng, q0);
-        let tau: Vec<f64> = (0..7)
-            .map(|k| {
-                if k == 0 {
-                    0.0
-                } else {
-                    rng.random_range(-2000.0..2000.0)
-                }
-            })
-            .collect();
+        let tau = random_tau(&mut rng, 2000.0);
         let mut plant = Plant::new(&m, Some(&robot), &[(0, q0)], dt);
         plant.set_damping(&[0.0; 7]); // friction is not part of D⁻¹(τ - φ)
         plant.set_state(&q, &[0.0; 7]);
@@ -220,15 +225,7 @@ fn merged_and_per_link_plants_move_alike() {
     let mut worst: f64 = 0.0;
     for q0 in [0.0, 0.9] {
         let q = random_q(&m, &mut rng, q0);
-        let tau: Vec<f64> = (0..7)
-            .map(|k| {
-                if k == 0 {
-                    0.0
-                } else {
-                    rng.random_range(-3000.0..3000.0)
-                }
-            })
-            .collect();
+        let tau = random_tau(&mut rng, 3000.0);
         let mut a = Plant::new_with(&m, Some(&robot), &[(0, q0)], dt, true);
         let mut b = Plant::new_with(&m, Some(&robot), &[(0, q0)], dt, false);
         assert!(a.world.bodies.len() < b.world.bodies.len());
