@@ -6,8 +6,9 @@
 //! carries the URDF inertials of its links (full tensors, `<inertial><origin rpy>` applied)
 //! as its mass properties and zero-density colliders from their `<collision>`. The root link
 //! is a fixed body at W. [`Plant::new_with`] can instead make every link its own body with
-//! fixed multibody joints (the reference the merged loader is tested against). Joint torques are applied as equal and opposite body torques
-//! (revolute) or forces at one point (prismatic): rapier has no generalized-force API.
+//! fixed multibody joints (the reference the merged loader is tested against). Joint
+//! torques are applied as equal and opposite body torques (revolute) or forces at one point
+//! (prismatic): rapier has no generalized-force API.
 //!
 //! This module and [`crate::scene`] are the only places that convert glam <-> nalgebra.
 pub mod env;
@@ -108,7 +109,7 @@ pub struct Plant {
     bodies: Vec<RigidBodyHandle>,
     joints: Vec<PlantJoint>,
     multibody: MultibodyJointHandle,
-    /// Keep rapier's joint-limit constraints only for joints past their limits (see
+    /// Keep rapier's joint-limit constraints only for joints near their limits (see
     /// [`Plant::activate_limits`]); `false` leaves every limit on, as built. Default true.
     pub limit_active_set: bool,
     /// Commanded joint efforts (model joint order), applied at every step until changed.
