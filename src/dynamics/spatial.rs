@@ -163,12 +163,6 @@ pub fn shift(d: &V3) -> M3 {
 }
 
 impl Inertia {
-    pub const ZERO: Inertia = Inertia {
-        m: 0.0,
-        c: V3::new(0.0, 0.0, 0.0),
-        ic: M3::new(0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0, 0.0),
-    };
-
     /// Momentum `I * m`.
     #[inline]
     pub fn mul(&self, mo: &Motion) -> Force {
@@ -178,34 +172,12 @@ impl Inertia {
             f,
         }
     }
-
-    /// With `x = X_PC` and `self` in C: the same inertia expressed in P.
-    #[inline]
-    pub fn to_parent(&self, x: &Xform) -> Inertia {
-        Inertia {
-            m: self.m,
-            c: x.point(&self.c),
-            ic: x.rot * self.ic * x.rot.transpose(),
-        }
-    }
-
-    /// Sum of two inertias in the same frame.
-    #[inline]
-    pub fn add(&self, o: &Inertia) -> Inertia {
-        let m = self.m + o.m;
-        if m == 0.0 {
-            return Inertia::ZERO;
-        }
-        let c = (self.c * self.m + o.c * o.m) / m;
-        let ic = self.ic + shift(&(self.c - c)) * self.m + o.ic + shift(&(o.c - c)) * o.m;
-        Inertia { m, c, ic }
-    }
 }
 
 /// A spatial inertia about the frame's origin: mass, first moment `h = m c` and rotational
 /// inertia `io` about the origin (all in the frame's axes). The CRBA's composite inertias
-/// use this form: adding two is a plain sum, where [`Inertia::add`] needs the combined COM
-/// and two parallel-axis shifts.
+/// use this form: adding two is a plain sum, where the COM form needs the combined COM and
+/// two parallel-axis shifts.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct OriginInertia {
     pub m: Real,
