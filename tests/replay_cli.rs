@@ -149,24 +149,17 @@ fn without_the_feature_a_recording_says_what_to_enable() {
         "replay needs the `rerun` feature: cargo run --release --features rerun -- replay",
     );
     assert!(!dir.join("replay.rrd").exists());
-    // run --replay fails before running
+    // run --replay and compare --replay fail before running
     let d = tmp("run-replay");
-    let o = erector(&[
-        "run",
-        "scenarios/paper.toml",
-        "--out",
-        d.to_str().unwrap(),
-        "--replay",
-    ]);
-    one_line_exit_2(&o, "`rerun` feature");
-    assert!(!d.exists(), "nothing written");
-    let o = erector(&[
-        "compare",
-        "scenarios/paper.toml",
-        "--out",
-        d.to_str().unwrap(),
-        "--replay",
-    ]);
-    one_line_exit_2(&o, "`rerun` feature");
-    assert!(!d.exists(), "nothing written");
+    for cmd in ["run", "compare"] {
+        let o = erector(&[
+            cmd,
+            "scenarios/paper.toml",
+            "--out",
+            d.to_str().unwrap(),
+            "--replay",
+        ]);
+        one_line_exit_2(&o, "`rerun` feature");
+        assert!(!d.exists(), "{cmd}: nothing written");
+    }
 }

@@ -55,8 +55,7 @@ SW = 'name = "bad_sweep"\nbase = "../../scenarios/paper.toml"\n'
 
 
 def sw(fname, body, want, head=SW):
-    open(f"{D}/{fname}", "w").write(head + body)
-    cases.append((fname, "check", want))
+    sc(fname, body, want, head)
 
 
 sw("sw_unknown_param.toml", '[[param]]\nkey = "ring.rot_q_rad"\nvalues = [0.0, 0.1]\n', "ring.rot_q_rad")
