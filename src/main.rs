@@ -1,12 +1,17 @@
 use clap::Parser;
-use erector::cli::{self, Cli, InputError};
+use erector::cli::{self, Cli};
 use std::process::ExitCode;
 
 fn main() -> ExitCode {
     let cli = match Cli::try_parse() {
         Ok(c) => c,
         Err(e) => {
-            let code = if e.use_stderr() { 2 } else { 0 };
+            // a bad command line is bad input; --help and --version are not errors
+            let code = if e.use_stderr() {
+                erector::error::exit::BAD_INPUT
+            } else {
+                erector::error::exit::OK
+            };
             let _ = e.print();
             return ExitCode::from(code);
         }
@@ -15,14 +20,7 @@ fn main() -> ExitCode {
         Ok(()) => ExitCode::SUCCESS,
         Err(e) => {
             eprintln!("error: {e:#}");
-            if e.downcast_ref::<InputError>().is_some() {
-                ExitCode::from(2)
-            } else if let Some(f) = e.downcast_ref::<cli::RunFailed>() {
-                let _ = f;
-                ExitCode::from(1)
-            } else {
-                ExitCode::from(2)
-            }
+            ExitCode::from(erector::error::exit_code(&e))
         }
     }
 }

@@ -163,7 +163,7 @@ fn sigint_keeps_finished_runs_and_resume_completes_the_batch() {
         .unwrap();
     assert!(st.success());
     let status = child.wait().unwrap();
-    assert_eq!(status.code(), Some(1), "an interrupted batch exits 1");
+    assert_eq!(status.code(), Some(130), "an interrupted batch exits 130");
     let csv = std::fs::read_to_string(cut.join("runs.csv")).unwrap();
     let done = csv.lines().count() - 1;
     // at least the one seen before the interrupt; never all of them

@@ -1,7 +1,7 @@
 //! The tunnel environment: eq. (7)-(8) tip test, eq. (2)-(3) law, and the wrench a held
 //! segment feels from the tips and the ring in both contact modes.
 use erector::dynamics::{self, crba::crba, DynData};
-use erector::plant::env::{normal_force, switching};
+use erector::plant::{normal_force, switching};
 use erector::scenario::{ContactLaw, ContactMode, ContactParams, Scenario};
 use erector::scene::{self, tip_can_act, Sector};
 use erector::sim::{self, Built};
@@ -103,7 +103,7 @@ fn hold(sc: &Scenario, t_end: f64, axial_free: bool, mut each: impl FnMut(&Built
     let mut b = sim::build(sc, URDF.as_ref()).unwrap();
     let m = b.nominal.clone();
     let mut d = DynData::new(&m);
-    let q_star = b.plant.q();
+    let q_star = b.plant.truth().q();
     let dm = crba(&m, &mut d, &q_star).clone();
     let kp = [0.0, 1e6, 1e6, 2e5, 1e5, 1e5, 1e5];
     let kd: Vec<f64> = (0..7)
@@ -113,7 +113,7 @@ fn hold(sc: &Scenario, t_end: f64, axial_free: bool, mut each: impl FnMut(&Built
     let mut g = vec![0.0; 7];
     for step in 0..(t_end / dt).round() as usize {
         let t = step as f64 * dt;
-        let (q, qd) = (b.plant.q(), b.plant.qd());
+        let (q, qd) = (b.plant.truth().q(), b.plant.truth().qd());
         dynamics::gravity(&m, &mut d, &q, &mut g);
         let tau: Vec<f64> = (0..7)
             .map(|k| {
@@ -121,8 +121,7 @@ fn hold(sc: &Scenario, t_end: f64, axial_free: bool, mut each: impl FnMut(&Built
                 g[k] + k_p * (q_star[k] - q[k]) - kd[k] * qd[k]
             })
             .collect();
-        b.plant.set_torques(&tau);
-        b.step_plant(t);
+        b.plant.step(t, &tau);
         each(&b, t + dt);
     }
     b
@@ -147,10 +146,11 @@ fn held_segment_off_centre_tip_gives_r_cross_f_in_both_modes() {
         sc.cylinders.spacing_deg = Some(40.0);
         sc.cylinders.count = 9;
         let b = hold(&sc, 1.5, false, |_, _| {});
-        assert_eq!(b.env.acting.len(), 1, "{mode:?}: exactly one tip must act");
-        let x_wt = b.env.segment_pose(&b.plant);
+        let truth = b.plant.truth();
+        assert_eq!(truth.n_tips(), 1, "{mode:?}: exactly one tip must act");
+        let x_wt = truth.segment_pose();
         let p_t = x_wt.translation.vector;
-        let (f, tau) = b.env.wrench_about(&p_t);
+        let (f, tau) = truth.wrench_about(&p_t);
         let flim = sc.cylinders.force_limit_n;
         // static equilibrium of a saturated cylinder: contact force = relief force (0.5%);
         // the held segment tilts by up to 1.5 mrad under the 148 N m (PD of 1e5 N m/rad), so
@@ -161,8 +161,7 @@ fn held_segment_off_centre_tip_gives_r_cross_f_in_both_modes() {
             "{mode:?}: f = {f}"
         );
         // contact point: the tip's axis meets the rear face
-        let k = b.env.acting[0];
-        let c = b.env.tip_position(&b.plant, k);
+        let c = truth.tip_position(0);
         let rear_y = p_t.y - sc.segment.w_m / 2.0;
         let r = Vector3::new(c.x, rear_y, c.z) - p_t;
         let want = r.cross(&Vector3::new(0.0, flim, 0.0));
@@ -198,17 +197,19 @@ fn tips_press_segment_on_ring_both_modes_agree() {
         let mut max_pen: f64 = 0.0;
         let mut min_cyl = f64::INFINITY;
         let b = hold(&sc, 2.0, true, |b, t| {
-            max_pen = max_pen.max(b.env.sources[0].penetration_m);
+            let truth = b.plant.truth();
+            max_pen = max_pen.max(truth.ring().penetration_m);
             if t > 1.5 {
-                for k in &b.env.acting {
-                    min_cyl = min_cyl.min(b.env.tips[*k].cylinder_force_n);
+                for a in 0..truth.n_tips() {
+                    min_cyl = min_cyl.min(truth.cylinder_force(a));
                 }
             }
         });
         let flim = sc.cylinders.force_limit_n;
-        assert_eq!(b.env.acting.len(), 2);
-        let ring = b.env.sources[0];
-        let tips: f64 = b.env.sources[1..].iter().map(|s| s.force_W.y).sum();
+        let truth = b.plant.truth();
+        assert_eq!(truth.n_tips(), 2);
+        let ring = *truth.ring();
+        let tips: f64 = truth.sources()[1..].iter().map(|s| s.force_W.y).sum();
         assert!(
             (tips - 2.0 * flim).abs() < 0.01 * 2.0 * flim,
             "{mode:?}: tips push {tips}"
@@ -271,8 +272,8 @@ fn ring_half_space_test_agrees_with_parry() {
     )
     .unwrap();
     let b = sim::build(&sc, &sim::setup::resolve_urdf(&sc, path.as_ref())).unwrap();
-    let col = &b.plant.world.colliders[b.env.ring_collider];
-    let x_wr = *b.plant.world.bodies[b.env.ring_body].position();
+    let truth = b.plant.truth();
+    let col = truth.ring_collider();
     let aabb = col.compute_aabb();
     let (lo, hi) = (aabb.mins, aabb.maxs);
     let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(21);
@@ -290,7 +291,7 @@ fn ring_half_space_test_agrees_with_parry() {
             continue;
         }
         let want = col.shape().contains_point(col.position(), pv);
-        assert_eq!(b.env.ring_contains(&x_wr, &p), want, "at {p:?}");
+        assert_eq!(truth.ring_contains(&p), want, "at {p:?}");
         if want {
             inside += 1;
         } else {

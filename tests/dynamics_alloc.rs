@@ -68,135 +68,126 @@ fn model_terms_do_not_allocate() {
 
 #[test]
 fn controller_update_does_not_allocate() {
-    use erector::control::Controller;
+    use erector::control::{Controller, ControllerSetup, CylinderGeometry};
     use erector::scenario::Scenario;
     use erector::sensor::{FtReading, Measurements};
     use nalgebra::Vector3;
     let m =
         RobotModel::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/erector.urdf")).unwrap();
     let sc = Scenario::default_named("alloc");
-    let seg = m.frame_id("segment").unwrap();
-    let sensor = m.frame_id("sensor").unwrap();
-    let mut ctrl = Controller::new(m, &sc.controller, seg, sensor);
-    let mut meas = Measurements {
-        t: 0.0,
-        q: vec![0.0; 7],
-        qd: vec![0.0; 7],
-        ft: FtReading {
-            force_S: Vector3::new(0.0, 400.0, 0.0),
-            torque_S: Vector3::new(50.0, 0.0, 0.0),
-            valid: true,
-            saturated: false,
+    let setup = ControllerSetup {
+        segment_frame: m.frame_id("segment").unwrap(),
+        sensor_frame: m.frame_id("sensor").unwrap(),
+        locked: vec![0],
+        cylinders: CylinderGeometry {
+            p0_W: vec![
+                Vector3::new(0.47, -1.05, 2.38),
+                Vector3::new(-0.47, -1.05, 2.38),
+            ],
+            axis_W: Vector3::y(),
         },
-        tips_W: vec![
-            Vector3::new(0.47, -1.05, 2.38),
-            Vector3::new(-0.47, -1.05, 2.38),
-        ],
+    };
+    let mut ctrl = Controller::new(m, &sc.controller, setup);
+    let mut meas = Measurements::new(7, 2);
+    meas.ft = FtReading {
+        force_S: Vector3::new(0.0, 400.0, 0.0),
+        torque_S: Vector3::new(50.0, 0.0, 0.0),
+        valid: true,
+        saturated: false,
     };
     ctrl.update(&meas); // first update sets the desired pose
     let before = allocs();
-    let mut acc = 0.0;
+    let mut acc = 0.0_f64;
     for k in 0..1000 {
         meas.t = k as f64 * 1e-3;
         meas.q[3] = 1e-4 * k as f64;
-        meas.tips_W[0].y += 1e-5;
-        meas.tips_W[1].y += 1e-5;
-        acc += ctrl.update(&meas).tau[3];
+        meas.strokes[0] += 1e-5;
+        meas.strokes[1] += 1e-5;
+        ctrl.update(&meas);
+        acc += ctrl.tau()[3];
     }
     let n = allocs() - before;
     assert!(acc.is_finite());
     assert_eq!(n, 0, "{n} heap allocations in 1000 controller updates");
 }
 
-/// The loop's work outside `world.step()`, at a state in contact with the ring and both tips
-/// (the paper run stopped at 9 s), for 300 steps in each contact mode. Rapier's own step is
-/// not counted: it allocates inside (its solver buffers are rebuilt every step), which is
-/// beyond this crate's reach.
+thread_local! {
+    static ENGINE_ALLOCS: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    static ENGINE_START: std::cell::Cell<usize> = const { std::cell::Cell::new(0) };
+    /// Whether every allocation outside the engine steps so far was a handle list.
+    static LISTS_OUTSIDE: std::cell::Cell<bool> = const { std::cell::Cell::new(true) };
+}
+
+/// The plant's engine observer: allocations inside `world.step()` are counted apart and
+/// left out of the handle-list check.
+fn engine_observer(entering: bool) {
+    if entering {
+        let ok = LISTS_OUTSIDE.with(|c| c.get()) && only_handle_lists();
+        LISTS_OUTSIDE.with(|c| c.set(ok));
+        ENGINE_START.with(|c| c.set(allocs()));
+    } else {
+        let n = allocs() - ENGINE_START.with(|c| c.get());
+        ENGINE_ALLOCS.with(|c| c.set(c.get() + n));
+        sizes_reset();
+    }
+}
+
+/// The real loop (`sim::run::Runner`: sensors, controller, metrics, trace row, plant step)
+/// for 300 steps from 9 s, in contact with the ring and both tips, in each contact mode.
+/// Rapier's own `world.step()` is not counted (it allocates inside: its solver buffers are
+/// rebuilt every step, beyond this crate's reach); every other allocation must be one of
+/// rapier's modified-body lists (a `Vec` of 4, 8 or 16 body handles, which its public API
+/// grows again after each step's `mem::take`), at most 3 a step.
 #[test]
 fn the_loop_around_the_engine_does_not_allocate() {
     use erector::scenario::{load_scenario, ContactMode};
-    use erector::sensor::{Encoders, FtSensor};
     use erector::sim;
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
     for mode in [ContactMode::Engine, ContactMode::Analytic] {
         let mut sc = load_scenario(path.as_ref(), &[]).unwrap();
         sc.contact = mode;
-        sc.sim.t_end_s = 9.0;
         let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
         let mut b = sim::build(&sc, &urdf).unwrap();
-        sim::run::run(&mut b, None, |_| {}).unwrap();
-        assert!(
-            b.env.sources.iter().all(|s| s.force_W.norm() > 1.0),
-            "{mode:?}: ring and tips must be in contact at 9 s"
-        );
-        let mut ft = FtSensor::new(&sc.sensor, &sc.faults, sc.seed);
-        let mut enc = Encoders::new(&sc.encoder, &sc.faults, sc.seed);
+        let schema = sim::run::trace_schema(&b);
         let dir = std::env::temp_dir().join(format!("erector-alloc-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
-        let header: Vec<String> = (0..40).map(|k| format!("c{k}")).collect();
-        let mut tw = erector::trace::TraceWriter::create(&dir.join("t.csv"), &header).unwrap();
-        let (mut q, mut qd) = (vec![0.0; 7], vec![0.0; 7]);
-        let (mut qm, mut qdm) = (vec![0.0; 7], vec![0.0; 7]);
-        let row = vec![0.25; 38];
-        let sensor_link = b.nominal.frames[b.sensor_frame].body_link(&b.nominal);
-        let (mut n, mut rapier_list, mut engine) = (0, 0, 0);
-        for k in 0..300 {
-            let t = 9.0 + k as f64 * sc.sim.dt_s;
-            let before = allocs();
-            b.env.command_cylinders(&mut b.plant, t);
-            n += allocs() - before;
-            // the joint torques and the analytic contact forces: rapier records every body
-            // its public API lends mutably in a list it takes (`mem::take`) at each step, so
-            // that list grows again from empty: to the robot's 7 bodies (capacities 4 and 8)
-            // and, in analytic mode, the 2 tips (16). Those are rapier's allocations: the
-            // test checks each one is such a list (a Vec of 4, 8 or 16 body handles)
-            let before = allocs();
-            sizes_reset();
-            b.plant.apply_torques();
-            if mode == ContactMode::Analytic {
-                b.env.apply_analytic(&mut b.plant);
-            }
-            rapier_list += allocs() - before;
-            assert!(
-                only_handle_lists(),
-                "{mode:?}: an allocation applying the forces"
-            );
-            let before = allocs();
-            b.plant.world.step();
-            engine += allocs() - before;
-            let before = allocs();
-            if mode == ContactMode::Engine {
-                b.env.read_engine_contacts(&b.plant);
-            }
-            b.env.read_cylinders(&b.plant);
-            b.plant.q_into(&mut q);
-            b.plant.qd_into(&mut qd);
-            let x_ws = b.plant.link_pose(sensor_link);
-            let (f_w, t_w) = b.env.wrench_about(&x_ws.translation.vector);
-            enc.sample(t, &q, &qd, &mut qm, &mut qdm);
-            let r = ft.sample(t, &f_w, &t_w, &x_ws.rotation.to_rotation_matrix(), 1e-3);
-            assert!(r.force_S.norm() > 0.0);
-            std::hint::black_box(b.env.segment_pose(&b.plant));
-            for &a in &b.env.acting {
-                std::hint::black_box(b.env.tip_position(&b.plant, a));
-            }
-            tw.row(t, "ring", &row).unwrap();
-            n += allocs() - before;
+        let mut tw = erector::trace::TraceWriter::create(&dir.join("t.csv"), &schema).unwrap();
+        let mut r = sim::run::Runner::new(&mut b);
+        let mut progress = |_| {};
+        while r.t() < 9.0 {
+            assert!(r.advance(Some(&mut tw), &mut progress).unwrap());
         }
+        let truth = r.plant().truth();
+        assert!(
+            truth.sources().iter().all(|s| s.force_W.norm() > 1.0),
+            "{mode:?}: ring and tips must be in contact at 9 s"
+        );
+        r.plant_mut().set_engine_observer(Some(engine_observer));
+        ENGINE_ALLOCS.with(|c| c.set(0));
+        LISTS_OUTSIDE.with(|c| c.set(true));
+        sizes_reset();
+        let before = allocs();
+        for _ in 0..300 {
+            assert!(r.advance(Some(&mut tw), &mut progress).unwrap());
+        }
+        let total = allocs() - before;
+        let engine = ENGINE_ALLOCS.with(|c| c.get());
+        let ours = total - engine;
+        let lists_only = LISTS_OUTSIDE.with(|c| c.get()) && only_handle_lists();
+        drop(r);
         tw.finish().unwrap();
         let _ = std::fs::remove_dir_all(&dir);
         eprintln!(
-            "{mode:?}, 300 steps: {n} allocations in our code, {rapier_list} in rapier's \
-             modified-body list, {engine} inside world.step()"
+            "{mode:?}, 300 steps: {ours} allocations outside world.step() (rapier's \
+             modified-body lists), {engine} inside it"
         );
-        assert_eq!(
-            n, 0,
-            "{mode:?}: {n} heap allocations in 300 steps around the engine"
-        );
-        let lists = if mode == ContactMode::Analytic { 3 } else { 2 };
         assert!(
-            rapier_list <= lists * 300,
-            "{mode:?}: {rapier_list} allocations applying the forces"
+            lists_only,
+            "{mode:?}: an allocation outside the engine that is not a rapier handle list"
+        );
+        assert!(
+            ours <= 3 * 300,
+            "{mode:?}: {ours} allocations in 300 steps around the engine"
         );
     }
 }

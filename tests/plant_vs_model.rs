@@ -1,16 +1,16 @@
 //! The proof that the controller's model and the rapier plant read the URDF the same way.
 use erector::dynamics::{self, crba::crba, kinematics, DynData};
 use erector::model::{self, RobotModel};
-use erector::plant::Plant;
+use erector::plant::Multibody as Plant;
 use nalgebra::{DMatrix, DVector};
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
 const ERECTOR: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/models/erector.urdf");
 
-fn load() -> (RobotModel, urdf_rs::Robot) {
+fn load() -> RobotModel {
     let robot = model::read_urdf(ERECTOR.as_ref()).unwrap();
-    (RobotModel::from_urdf(&robot).unwrap(), robot)
+    RobotModel::from_urdf(&robot).unwrap()
 }
 
 fn random_q(m: &RobotModel, rng: &mut ChaCha8Rng, q0: f64) -> Vec<f64> {
@@ -44,11 +44,11 @@ fn random_tau(rng: &mut ChaCha8Rng, max: f64) -> Vec<f64> {
 
 #[test]
 fn every_link_pose_matches_our_forward_kinematics() {
-    let (m, robot) = load();
+    let m = load();
     let mut rng = ChaCha8Rng::seed_from_u64(10);
     let mut d = DynData::new(&m);
     for q0 in [0.0, 0.7, -2.0] {
-        let mut plant = Plant::new(&m, Some(&robot), &[(0, q0)], 1e-3);
+        let mut plant = Plant::new(&m, true, &[(0, q0)], 1e-3);
         let q = random_q(&m, &mut rng, q0);
         plant.set_state(&q, &[0.0; 7]);
         let qp = plant.q();
@@ -81,8 +81,8 @@ fn every_link_pose_matches_our_forward_kinematics() {
 
 #[test]
 fn engine_damping_is_the_urdf_damping() {
-    let (m, robot) = load();
-    let plant = Plant::new(&m, Some(&robot), &[(0, 0.0)], 1e-3);
+    let m = load();
+    let plant = Plant::new(&m, true, &[(0, 0.0)], 1e-3);
     let d = plant.damping();
     assert_eq!(d[0], 0.0, "locked q0 has no DOF");
     for k in 1..7 {
@@ -94,7 +94,7 @@ fn engine_damping_is_the_urdf_damping() {
 /// D⁻¹(τ - φ) of the unperturbed model on q1..q6 (q0 locked).
 #[test]
 fn engine_acceleration_from_rest_matches_model() {
-    let (m, robot) = load();
+    let m = load();
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let mut d = DynData::new(&m);
     let dt = 1e-3;
@@ -103,7 +103,7 @@ fn engine_acceleration_from_rest_matches_model() {
         let q0 = [0.0, 0.5, -1.0, 2.5][trial % 4];
         let q = random_q(&m, &mut rng, q0);
         let tau = random_tau(&mut rng, 2000.0);
-        let mut plant = Plant::new(&m, Some(&robot), &[(0, q0)], dt);
+        let mut plant = Plant::new(&m, true, &[(0, q0)], dt);
         plant.set_damping(&[0.0; 7]); // friction is not part of D⁻¹(τ - φ)
         plant.set_state(&q, &[0.0; 7]);
         plant.set_torques(&tau);
@@ -132,7 +132,7 @@ fn engine_acceleration_from_rest_matches_model() {
 #[test]
 fn rapier_mass_properties_reproduce_every_urdf_inertia() {
     // regression: parry's with_inertia_matrix got the turned sensor disc 45% wrong
-    let (m, _) = load();
+    let m = load();
     for l in &m.description.links {
         let mp = erector::plant::mass_properties(l.mass, &l.com, &l.inertia);
         let back: nalgebra::Matrix3<f64> = mp.reconstruct_inertia_matrix().into();
@@ -145,11 +145,11 @@ fn rapier_mass_properties_reproduce_every_urdf_inertia() {
 /// Energy of a passive, undamped engine run: T + V from our model along the engine's
 /// trajectory. Returns (max |E - E0|, peak kinetic energy).
 fn passive_run(dt: f64, gravity: bool, t_end: f64) -> (f64, f64) {
-    let (m, robot) = load();
+    let m = load();
     let mut d = DynData::new(&m);
-    let mut plant = Plant::new(&m, Some(&robot), &[(0, 0.0)], dt);
+    let mut plant = Plant::new(&m, true, &[(0, 0.0)], dt);
     if !gravity {
-        plant.world.gravity = rapier3d_f64::math::Vector::new(0.0, 0.0, 0.0);
+        plant.set_gravity(nalgebra::Vector3::zeros());
     }
     plant.set_damping(&[0.0; 7]);
     plant.set_state(
@@ -219,16 +219,16 @@ fn passive_undamped_engine_run_conserves_energy() {
 /// after the first 1 ms step, and growing). Measured here: 5e-16 rad over 0.5 s.
 #[test]
 fn merged_and_per_link_plants_move_alike() {
-    let (m, robot) = load();
+    let m = load();
     let mut rng = ChaCha8Rng::seed_from_u64(13);
     let dt = 1e-3;
     let mut worst: f64 = 0.0;
     for q0 in [0.0, 0.9] {
         let q = random_q(&m, &mut rng, q0);
         let tau = random_tau(&mut rng, 3000.0);
-        let mut a = Plant::new_with(&m, Some(&robot), &[(0, q0)], dt, true);
-        let mut b = Plant::new_with(&m, Some(&robot), &[(0, q0)], dt, false);
-        assert!(a.world.bodies.len() < b.world.bodies.len());
+        let mut a = Plant::new_with(&m, true, &[(0, q0)], dt, true);
+        let mut b = Plant::new_with(&m, true, &[(0, q0)], dt, false);
+        assert!(a.body_count() < b.body_count());
         for p in [&mut a, &mut b] {
             p.set_state(&q, &[0.0, 0.05, -0.05, 0.02, 0.1, -0.1, 0.1]);
             p.set_torques(&tau);
@@ -263,14 +263,14 @@ fn merged_and_per_link_plants_move_alike() {
 /// hold (it stops the slide within 2 mm: rapier's soft limit at the push of 20 kN).
 #[test]
 fn limit_active_set_moves_bit_for_bit_as_all_limits_on_and_holds_the_limit() {
-    let (m, robot) = load();
+    let m = load();
     let dt = 1e-3;
     let upper = m.joints[3].upper;
     let mut runs = Vec::new();
     for active_set in [true, false] {
-        let mut p = Plant::new(&m, Some(&robot), &[(0, 0.0)], dt);
+        let mut p = Plant::new(&m, true, &[(0, 0.0)], dt);
         p.limit_active_set = active_set;
-        p.world.gravity = rapier3d_f64::math::Vector::new(0.0, 0.0, 0.0);
+        p.set_gravity(nalgebra::Vector3::zeros());
         let mut q = vec![0.0; 7];
         q[3] = upper - 0.02;
         p.set_state(&q, &[0.0; 7]);
@@ -323,11 +323,9 @@ fn limit_active_set_leaves_the_paper_trace_byte_identical() {
     let mut bytes = Vec::new();
     for active_set in [true, false] {
         let mut b = sim::build(&sc, &urdf).unwrap();
-        b.plant.limit_active_set = active_set;
+        b.plant.set_limit_active_set(active_set);
         let f = dir.join(format!("{active_set}.csv"));
-        let mut tw =
-            erector::trace::TraceWriter::create(&f, &sim::run::trace_header(b.env.acting.len()))
-                .unwrap();
+        let mut tw = erector::trace::TraceWriter::create(&f, &sim::run::trace_schema(&b)).unwrap();
         let r = sim::run::run(&mut b, Some(&mut tw), |_| {}).unwrap();
         tw.finish().unwrap();
         assert!(r.summary.pass, "the paper run passes");

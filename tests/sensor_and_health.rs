@@ -93,7 +93,7 @@ fn encoders_quantize_and_keep_q0_exact() {
         quantization: 0.01,
         ..Default::default()
     };
-    let mut e = Encoders::new(&cfg, &scenario::Faults::default(), 1);
+    let mut e = Encoders::new(&cfg, &scenario::Faults::default(), 1, &[0]);
     let (mut q, mut qd) = ([0.0; 7], [0.0; 7]);
     e.sample(0.0, &[0.123; 7], &[0.5; 7], &mut q, &mut qd);
     assert_eq!(q[0], 0.123);

@@ -88,7 +88,7 @@ urdf("urdf_no_sensor_link.urdf",
      .replace('<parent link="sensor"/><child link="segment"/>', '<parent link="sensor_disc"/><child link="segment"/>'),
      "robot.sensor_link: link 'sensor' is not in the URDF", cmd="scenario")
 urdf("urdf_six_joints.urdf", rep('<joint name="q6_yaw" type="revolute">', '<joint name="q6_yaw" type="fixed">'),
-     "the robot must have 7 movable joints (q0..q6) for the erector controller, it has 6", cmd="scenario")
+     "the erector controller needs exactly 6 free joints", cmd="scenario")
 urdf("urdf_unknown_joint_type.urdf", rep('<joint name="q4_roll" type="revolute">', '<joint name="q4_roll" type="weird">'),
      "invalid URDF/XML")
 urdf("urdf_inf_mass.urdf", rep('<mass value="120"/>', '<mass value="inf"/>'), "link 'head_pitch': mass inf")

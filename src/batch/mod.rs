@@ -1,10 +1,11 @@
 //! Batches: Monte Carlo over the controller-model error (paper §3.7, Fig. 12), sharding and
 //! merging. Every run's seed derives from the batch seed and the run index only, so the
 //! results do not depend on `--jobs`, on the order runs finish in, or on sharding.
+use crate::error::Error;
+use crate::output::{write_atomic, write_json, RunDir};
 use crate::report::Summary;
 use crate::scenario::Scenario;
-use crate::sim::{self, run::trace_header};
-use crate::trace::TraceWriter;
+use crate::sim::{self, run::trace_schema};
 use crate::Real;
 use rayon::prelude::*;
 use std::path::Path;
@@ -119,24 +120,19 @@ pub fn run_jobs(
                 let index = job.index;
                 let sc = &job.scenario;
                 let mut b = sim::build(sc, urdf)?;
-                let mut writer = match traces {
-                    Some(dir) => {
-                        let d = dir.join(format!("run{index:04}"));
-                        std::fs::create_dir_all(&d)?;
-                        Some((
-                            TraceWriter::create(
-                                &d.join("trace.csv.partial"),
-                                &trace_header(b.env.acting.len()),
-                            )?,
-                            d,
-                        ))
-                    }
+                let dir = match traces {
+                    Some(dir) => Some(RunDir::create(&dir.join(format!("run{index:04}")))?),
                     None => None,
                 };
-                let r = sim::run::run(&mut b, writer.as_mut().map(|(w, _)| w), |_| {})?;
-                if let Some((w, d)) = writer {
+                let mut writer = match &dir {
+                    Some(d) => Some(d.trace_writer(&trace_schema(&b))?),
+                    None => None,
+                };
+                let r = sim::run::run(&mut b, writer.as_mut(), |_| {})?;
+                if let (Some(d), Some(w)) = (&dir, writer) {
+                    let tmp = w.path().to_path_buf();
                     w.finish()?;
-                    std::fs::rename(d.join("trace.csv.partial"), d.join("trace.csv"))?;
+                    std::fs::rename(&tmp, d.trace_path())?;
                 }
                 done();
                 Ok(RunRow {
@@ -262,4 +258,29 @@ pub fn batch_summary(records: &[(usize, u64, Vec<Real>, bool, bool)]) -> serde_j
     }
     m.insert("metrics".into(), serde_json::Value::Object(metrics));
     serde_json::Value::Object(m)
+}
+
+/// `--shard I/K`: this process runs the runs with `index % K == I`.
+pub fn parse_shard(s: &str) -> Result<(usize, usize), Error> {
+    let bad = || Error::Input(format!("--shard {s}: expected I/K with 0 <= I < K"));
+    let (i, k) = s.split_once('/').ok_or_else(bad)?;
+    let (i, k): (usize, usize) = (
+        i.trim().parse().map_err(|_| bad())?,
+        k.trim().parse().map_err(|_| bad())?,
+    );
+    if k == 0 || i >= k {
+        return Err(bad());
+    }
+    Ok((i, k))
+}
+
+/// Writes `runs.csv` and `summary.json` of the given rows (shard or whole batch);
+/// `complete`: every run of the batch (or shard) is in it.
+pub fn write_batch(out: &Path, csv: &str, complete: bool) -> anyhow::Result<serde_json::Value> {
+    let records = parse_runs_csv(csv)?;
+    let mut summary = batch_summary(&records);
+    summary["complete"] = complete.into();
+    write_atomic(&out.join("runs.csv"), csv)?;
+    write_json(&out.join("summary.json"), &summary)?;
+    Ok(summary)
 }

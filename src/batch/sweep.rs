@@ -17,6 +17,7 @@
 //! range = [0.0, 3.14159]
 //! steps = 5
 //! ```
+use crate::error::Error;
 use crate::Real;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
@@ -183,4 +184,36 @@ pub fn expand(s: &SweepFile) -> Result<Points, String> {
         .flat_map(|g| lhs.iter().map(move |l| [g.clone(), l.clone()].concat()))
         .collect();
     Ok(Points { keys, points })
+}
+
+/// The jobs of a sweep (also used by `check`): point i, repetition k is run i·R + k.
+pub fn jobs(path: &Path) -> anyhow::Result<(SweepFile, Points, PathBuf, Vec<super::Job>)> {
+    let sw = load_sweep(path).map_err(|e| Error::Input(e.to_string()))?;
+    let pts = expand(&sw).map_err(|e| Error::Input(format!("{}: {e}", path.display())))?;
+    let base_path = path.parent().unwrap_or(Path::new(".")).join(&sw.base);
+    let base = crate::scenario::load_scenario(&base_path, &sw.set)
+        .map_err(|e| Error::Input(e.to_string()))?;
+    let urdf = crate::sim::setup::resolve_urdf(&base, &base_path);
+    let mut jobs = Vec::new();
+    for (i, p) in pts.points.iter().enumerate() {
+        let sets: Vec<String> = pts
+            .keys
+            .iter()
+            .zip(p)
+            .map(|(k, v)| format!("{k}={v}"))
+            .collect();
+        let sc = crate::scenario::apply_sets(&base, &sets, path)
+            .map_err(|e| Error::Input(e.to_string()))?;
+        for k in 0..sw.runs_per_point {
+            let index = i * sw.runs_per_point + k;
+            let mut s = sc.clone();
+            s.seed = super::run_seed(sw.seed, index);
+            jobs.push(super::Job {
+                index,
+                scenario: s,
+                params: p.clone(),
+            });
+        }
+    }
+    Ok((sw, pts, urdf, jobs))
 }

@@ -1,14 +1,12 @@
 //! `erector bench [SCENARIO] [--json]`: medians and spread of the costs that matter, with
 //! warm-up and many repetitions (wall clock; no timed assertions anywhere in the tests).
-use super::run::load;
 use crate::batch;
 use crate::control::Controller;
 use crate::dynamics::{self, crba::crba, jacobian, rnea::rnea, DynData};
-use crate::scenario::ContactMode;
-use crate::sensor::{FtReading, Measurements};
-use crate::sim;
+use crate::scenario::{self, ContactMode};
+use crate::sim::fixtures::{bench_measurements, bench_states, time_it, Stat, BENCH_Q, BENCH_QD};
+use crate::sim::{self, run::trace_schema};
 use clap::Args;
-use nalgebra::Vector3;
 use serde::Serialize;
 use std::path::PathBuf;
 use std::time::Instant;
@@ -30,37 +28,6 @@ pub struct BenchArgs {
     /// Only the full loop (the paper run, both contact modes): for configuration tables.
     #[arg(long)]
     pub loop_only: bool,
-}
-
-/// Median and 10th/90th percentile of per-call times (µs).
-#[derive(Debug, Clone, Copy, Serialize)]
-pub struct Stat {
-    pub median_us: f64,
-    pub p10_us: f64,
-    pub p90_us: f64,
-}
-
-/// Times `f` in `batches` batches of `per` calls after a warm-up; per-call µs.
-pub fn time_it(batches: usize, per: usize, mut f: impl FnMut()) -> Stat {
-    for _ in 0..per {
-        f();
-    }
-    let mut v: Vec<f64> = (0..batches)
-        .map(|_| {
-            let t = Instant::now();
-            for _ in 0..per {
-                f();
-            }
-            t.elapsed().as_secs_f64() * 1e6 / per as f64
-        })
-        .collect();
-    v.sort_by(|a, b| a.total_cmp(b));
-    let q = |p: f64| v[((v.len() - 1) as f64 * p).round() as usize];
-    Stat {
-        median_us: q(0.5),
-        p10_us: q(0.1),
-        p90_us: q(0.9),
-    }
 }
 
 #[derive(Debug, Serialize)]
@@ -95,52 +62,10 @@ pub struct Bench {
     pub cores: usize,
 }
 
-/// The joint state the kernels are timed at (a pose near the paper's start, moving).
-pub const BENCH_Q: [f64; 7] = [0.0, 0.05, -0.05, 0.1, 0.01, -0.01, 0.02];
-pub const BENCH_QD: [f64; 7] = [0.0, 0.01, -0.01, 0.05, 0.001, 0.002, 0.01];
-
-/// The states the kernels cycle through: [`BENCH_Q`] with joints 1-6 moved by `k · 1e-4`
-/// (rad or m) for `k = 0..16` and q0 fixed, as in a placement. No two consecutive calls see
-/// the same q, as in a run: the model reuses a joint's transform only while its value is
-/// unchanged (q0), and a bench on one repeated state would time that cache instead.
-pub fn bench_states() -> Vec<[f64; 7]> {
-    (0..16)
-        .map(|k| {
-            let mut q = BENCH_Q;
-            for v in &mut q[1..] {
-                *v += k as f64 * 1e-4;
-            }
-            q
-        })
-        .collect()
-}
-
-/// What the controller is timed on: the joint state, the built world's acting tips, and an
-/// F/T reading of the alignment phase (500 N along the thrust, 800 N m).
-pub fn bench_measurements(b: &sim::Built, q: &[f64], qd: &[f64]) -> Measurements {
-    Measurements {
-        t: 0.0,
-        q: q.to_vec(),
-        qd: qd.to_vec(),
-        ft: FtReading {
-            force_S: Vector3::new(0.0, 500.0, 0.0),
-            torque_S: Vector3::new(800.0, 0.0, 0.0),
-            valid: true,
-            saturated: false,
-        },
-        tips_W: b
-            .env
-            .acting
-            .iter()
-            .map(|k| b.env.tip_position(&b.plant, *k))
-            .collect(),
-    }
-}
-
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
-    let sc = load(&a.scenario, &a.sets, None, None)?;
+    let sc = scenario::load(&a.scenario, &a.sets, None, None)?;
     let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
-    let b = sim::build(&sc, &urdf).map_err(|e| super::InputError(e.to_string()))?;
+    let b = sim::build(&sc, &urdf)?;
     let m = b.controller_model.clone();
     let seg = b.segment_frame;
     let mut d = DynData::new(&m);
@@ -173,35 +98,30 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         std::hint::black_box(jacobian::all_terms(&m, &mut d, next(), &qd, seg)[0]);
     });
     std::hint::black_box(rnea(&m, &mut d, next(), &qd, &qd)[0]);
-    let mut ctrl = Controller::new(m.clone(), &sc.controller, seg, b.sensor_frame);
+    let mut ctrl = Controller::new(m.clone(), &sc.controller, b.controller_setup());
     let mut meas = bench_measurements(&b, &BENCH_Q, &qd);
     let ctrl_t = time_it(nb, per, || {
         meas.q.copy_from_slice(next());
-        std::hint::black_box(ctrl.update(&meas).tau[1]);
+        ctrl.update(&meas);
+        std::hint::black_box(ctrl.tau()[1]);
     });
     // the bare engine step of the same world, both modes (robot at rest, no contact)
     let step_t = |mode: ContactMode| -> anyhow::Result<Stat> {
         let mut s = sc.clone();
         s.contact = mode;
-        let mut bb = sim::build(&s, &urdf).map_err(|e| super::InputError(e.to_string()))?;
-        bb.plant.activate_limits(); // as every loop step does (the arm is inside its limits)
-        Ok(time_it(50, 40, || bb.plant.world.step()))
+        let mut bb = sim::build(&s, &urdf)?;
+        Ok(time_it(50, 40, || bb.plant.engine_step()))
     };
     let pse = step_t(ContactMode::Engine)?;
     let psa = step_t(ContactMode::Analytic)?;
     let psr = {
-        let robot = crate::model::read_urdf(&urdf).map_err(|e| super::InputError(e.to_string()))?;
-        let mut p = crate::plant::Plant::new(
-            &b.nominal,
-            Some(&robot),
-            &[(0, sc.robot.q0_rad)],
-            sc.sim.dt_s,
-        );
-        p.world.params.num_solver_iterations = sc.sim.solver_iterations.max(1);
-        p.world.gravity = rapier3d_f64::math::Vector::new(0.0, 0.0, 0.0);
+        let mut p =
+            crate::plant::Multibody::new(&b.nominal, true, &[(0, sc.robot.q0_rad)], sc.sim.dt_s);
+        p.configure(&sc.sim);
+        p.set_gravity(nalgebra::Vector3::zeros());
         let mut q = vec![sc.robot.q0_rad];
         q.extend_from_slice(&sc.robot.q_start);
-        p.set_state(&q, &[0.0; 7]);
+        p.set_state(&q, &vec![0.0; q.len()]);
         time_it(50, 40, || p.step())
     };
     // whole paper run (the best of three: the VM's neighbours only ever add time), without
@@ -211,14 +131,11 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
         for _ in 0..3 {
             let mut s = sc.clone();
             s.contact = mode;
-            let mut bb = sim::build(&s, &urdf).map_err(|e| super::InputError(e.to_string()))?;
+            let mut bb = sim::build(&s, &urdf)?;
             let tmp =
                 std::env::temp_dir().join(format!("erector-bench-{}.csv", std::process::id()));
             let mut tw = if traced {
-                Some(crate::trace::TraceWriter::create(
-                    &tmp,
-                    &sim::run::trace_header(bb.env.acting.len()),
-                )?)
+                Some(crate::trace::TraceWriter::create(&tmp, &trace_schema(&bb))?)
             } else {
                 None
             };
@@ -230,7 +147,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
             let wall = t.elapsed().as_secs_f64();
             let _ = std::fs::remove_file(&tmp);
             if wall < best.0 {
-                best = (wall, bb.engine_time.as_secs_f64(), r.summary.steps);
+                best = (wall, bb.plant.engine_time().as_secs_f64(), r.summary.steps);
             }
         }
         Ok(best)

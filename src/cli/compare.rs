@@ -1,14 +1,14 @@
 //! `erector compare SCENARIO`: the same scenario and seed in engine and analytic contact,
 //! time-aligned: DIR/compare.json (both summaries, their differences) and DIR/compare.csv
 //! (the two traces side by side).
-use super::run::load;
-use super::InputError;
+use crate::error::{Error, IoContext};
+use crate::output::{partial, write_json, RunDir};
 use crate::report::Summary;
-use crate::scenario::ContactMode;
-use crate::sim::{self, run::trace_header};
-use crate::trace::TraceWriter;
+use crate::scenario::{self, ContactMode};
+use crate::sim::{self, run::trace_schema};
+use crate::trace::reader::TraceReader;
 use clap::Args;
-use std::io::{BufRead, BufReader, BufWriter, Write};
+use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
@@ -42,18 +42,12 @@ fn run_mode(
 ) -> anyhow::Result<Summary> {
     let mut sc = sc.clone();
     sc.contact = mode;
-    let mut b = sim::build(&sc, urdf).map_err(|e| InputError(e.to_string()))?;
-    std::fs::create_dir_all(dir)?;
-    crate::replay::write_scenario_copy(&sc, urdf, dir)?;
-    let tmp = dir.join("trace.csv.partial");
-    let mut w = TraceWriter::create(&tmp, &trace_header(b.env.acting.len()))?;
+    let mut b = sim::build(&sc, urdf)?;
+    let d = RunDir::create(dir)?;
+    d.write_scenario(&sc, urdf)?;
+    let mut w = d.trace_writer(&trace_schema(&b))?;
     let r = sim::run::run(&mut b, Some(&mut w), |_| {})?;
-    w.finish()?;
-    std::fs::rename(&tmp, dir.join("trace.csv"))?;
-    std::fs::write(
-        dir.join("summary.json"),
-        serde_json::to_string_pretty(&r.summary)? + "\n",
-    )?;
+    d.finish(Some(w), &r.summary)?;
     Ok(r.summary)
 }
 
@@ -71,7 +65,7 @@ pub struct TraceDiff {
 }
 
 pub fn run(a: CompareArgs) -> anyhow::Result<()> {
-    let sc = load(&a.scenario, &a.sets, a.seed, None)?;
+    let sc = scenario::load(&a.scenario, &a.sets, a.seed, None)?;
     let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
     let out = a
         .out
@@ -110,9 +104,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         },
         "traces": diff,
     });
-    let tmp = out.join("compare.json.partial");
-    std::fs::write(&tmp, serde_json::to_string_pretty(&j)? + "\n")?;
-    std::fs::rename(&tmp, out.join("compare.json"))?;
+    write_json(&out.join("compare.json"), &j)?;
     if a.plot {
         crate::report::plot::compare_figures(&out)?;
     }
@@ -138,6 +130,8 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     Ok(())
 }
 
+/// Writes the two traces side by side (`compare.csv`: time, then every engine column, then
+/// every analytic column) and their differences over the contact phases.
 fn side_by_side(
     e: &Path,
     a: &Path,
@@ -145,86 +139,99 @@ fn side_by_side(
     se: &Summary,
     sa: &Summary,
 ) -> anyhow::Result<TraceDiff> {
-    let mut re = BufReader::new(std::fs::File::open(e)?).lines();
-    let mut ra = BufReader::new(std::fs::File::open(a)?).lines();
-    let header_of = |l: Option<std::io::Result<String>>| -> anyhow::Result<Vec<String>> {
-        Ok(l.transpose()?
-            .unwrap_or_default()
-            .split(',')
-            .map(String::from)
-            .collect())
-    };
-    let he = header_of(re.next())?;
-    let ha = header_of(ra.next())?;
-    let mut w = BufWriter::new(std::fs::File::create(out.with_extension("csv.partial"))?);
+    let mut re = TraceReader::open(e)?;
+    let mut ra = TraceReader::open(a)?;
+    let tmp = partial(out);
+    let mut w = BufWriter::new(std::fs::File::create(&tmp).at(&tmp, "creating")?);
     let mut header = vec!["t_s".to_string()];
-    header.extend(he[1..].iter().map(|c| format!("engine_{c}")));
-    header.extend(ha[1..].iter().map(|c| format!("analytic_{c}")));
-    writeln!(w, "{}", header.join(","))?;
-    let col = |h: &[String], name: &str| h.iter().position(|c| c == name);
-    let (fe, fa) = (col(&he, "sensor_C_fy_n"), col(&ha, "sensor_C_fy_n"));
-    let (te, ta) = (col(&he, "sensor_C_tx_nm"), col(&ha, "sensor_C_tx_nm"));
-    let (ge, ga) = (col(&he, "ring_fy_n"), col(&ha, "ring_fy_n"));
-    let t_cyl = se
-        .t_cylinder_contact_s
-        .into_iter()
-        .chain(sa.t_cylinder_contact_s)
-        .fold(f64::INFINITY, f64::min);
-    let t_ring = se
-        .t_ring_contact_s
-        .into_iter()
-        .chain(sa.t_ring_contact_s)
-        .fold(f64::INFINITY, f64::min);
+    header.extend(re.header[1..].iter().map(|c| format!("engine_{c}")));
+    header.extend(ra.header[1..].iter().map(|c| format!("analytic_{c}")));
+    writeln!(w, "{}", header.join(",")).at(&tmp, "writing")?;
+    let (ce, ca) = (re.cols.clone(), ra.cols.clone());
+    let first =
+        |x: Option<f64>, y: Option<f64>| x.into_iter().chain(y).fold(f64::INFINITY, f64::min);
+    let t_cyl = first(se.t_cylinder_contact_s, sa.t_cylinder_contact_s);
+    let t_ring = first(se.t_ring_contact_s, sa.t_ring_contact_s);
     let mut d = TraceDiff::default();
     let (mut sf, mut nf, mut st, mut nt) = (0.0, 0usize, 0.0, 0usize);
     let mut prev_t: Option<f64> = None;
+    let (mut ve, mut va) = (Vec::new(), Vec::new());
+    let mut line = String::new();
+    let mut num = ryu::Buffer::new();
     loop {
-        let (le, la) = (re.next().transpose()?, ra.next().transpose()?);
-        let (Some(le), Some(la)) = (le, la) else {
+        let (Some(me), Some(ma)) = (re.next_row(&mut ve)?, ra.next_row(&mut va)?) else {
             break;
         };
-        let ve: Vec<&str> = le.split(',').collect();
-        let va: Vec<&str> = la.split(',').collect();
-        let t: f64 = ve[0].parse()?;
-        if va[0] != ve[0] {
-            anyhow::bail!("traces are not time-aligned at t = {} / {}", ve[0], va[0]);
+        let t = ve[ce.t];
+        if va[ca.t] != t {
+            return Err(Error::Input(format!(
+                "{} and {}: not time-aligned at t = {} / {}",
+                e.display(),
+                a.display(),
+                t,
+                va[ca.t]
+            ))
+            .into());
         }
-        writeln!(w, "{},{},{}", ve[0], ve[1..].join(","), va[1..].join(","))?;
-        let num = |v: &[&str], i: Option<usize>| {
-            i.and_then(|i| v.get(i))
-                .and_then(|s| s.parse::<f64>().ok())
-                .unwrap_or(0.0)
-        };
+        line.clear();
+        for (k, (v, m)) in [(&ve, me), (&va, ma)].into_iter().enumerate() {
+            let c = if k == 0 { &ce } else { &ca };
+            for (i, x) in v.iter().enumerate() {
+                if k == 1 && i == c.t {
+                    continue;
+                }
+                if !line.is_empty() {
+                    line.push(',');
+                }
+                if i == c.mode {
+                    line.push_str(m.as_str());
+                } else {
+                    push_num(&mut line, &mut num, *x, i == c.t);
+                }
+            }
+        }
+        line.push('\n');
+        w.write_all(line.as_bytes()).at(&tmp, "writing")?;
         let dt = prev_t.map(|p| t - p).unwrap_or(0.0);
         prev_t = Some(t);
         if t >= t_cyl {
-            let x = num(&ve, fe) - num(&va, fa);
+            let x = ve[ce.sensor_C[1]] - va[ca.sensor_C[1]];
             if x.is_finite() {
                 sf += x * x;
                 nf += 1;
             }
         }
         if t >= t_ring {
-            let x = num(&ve, te) - num(&va, ta);
+            let x = ve[ce.sensor_C[3]] - va[ca.sensor_C[3]];
             st += x * x;
             nt += 1;
         }
+        // the ring's force on the segment along W.y is negative (it pushes back)
         if let Some(tr) = se.t_ring_contact_s {
             if t >= tr && t < tr + 0.1 {
-                d.ring_impulse_engine_n_s += -num(&ve, ge) * dt;
+                d.ring_impulse_engine_n_s += -ve[ce.sources[0][1]] * dt;
             }
         }
         if let Some(tr) = sa.t_ring_contact_s {
             if t >= tr && t < tr + 0.1 {
-                d.ring_impulse_analytic_n_s += -num(&va, ga) * dt;
+                d.ring_impulse_analytic_n_s += -va[ca.sources[0][1]] * dt;
             }
         }
         d.samples += 1;
     }
-    w.flush()?;
+    w.flush().at(&tmp, "writing")?;
     drop(w);
-    std::fs::rename(out.with_extension("csv.partial"), out)?;
+    std::fs::rename(&tmp, out).at(out, "renaming into place")?;
     d.force_y_rms_diff_n = (sf / nf.max(1) as f64).sqrt();
     d.torque_x_rms_diff_nm = (st / nt.max(1) as f64).sqrt();
     Ok(d)
+}
+
+/// A number as the trace writes it: time by `Display`, the rest in ryu's shortest form.
+fn push_num(line: &mut String, num: &mut ryu::Buffer, x: f64, is_time: bool) {
+    if is_time || !x.is_finite() {
+        line.push_str(&format!("{x}"));
+    } else {
+        line.push_str(num.format_finite(x));
+    }
 }

@@ -1,18 +1,17 @@
 //! Command-line interface: one small module a command, each `pub fn run(args) -> Result<()>`;
-//! only `main` turns errors into exit codes (0 ok, 1 a run failed or diverged, 2 bad input).
-pub mod batch;
+//! only `main` turns errors into exit codes ([`crate::error`]).
 pub mod bench;
+pub mod check;
 pub mod compare;
+pub mod merge;
 pub mod model;
+pub mod montecarlo;
 pub mod replay;
 pub mod run;
+pub mod sweep;
 
+use crate::scenario::ContactMode;
 use clap::{Parser, Subcommand};
-
-/// A bad-input error: exit code 2.
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct InputError(pub String);
 
 #[derive(Parser, Debug)]
 #[command(
@@ -37,11 +36,11 @@ pub enum Command {
     /// Monte Carlo over the controller-model error (paper Fig. 12): DIR/runs.csv, summary.json.
     ///
     /// Example: erector montecarlo scenarios/paper.toml --runs 50 --jobs 2 --out results/montecarlo
-    Montecarlo(batch::MonteCarloArgs),
+    Montecarlo(montecarlo::MonteCarloArgs),
     /// Merge shard outputs (montecarlo --shard I/K) into one result, identical to the unsharded run.
     ///
     /// Example: erector merge out/s0 out/s1 out/s2 --out out/all
-    Merge(batch::MergeArgs),
+    Merge(merge::MergeArgs),
     /// The same scenario and seed in engine and analytic contact, side by side.
     ///
     /// Example: erector compare scenarios/paper.toml --out results/compare
@@ -49,7 +48,7 @@ pub enum Command {
     /// Sweep scenario keys (lists, grids, Latin hypercube), optionally Monte Carlo per point.
     ///
     /// Example: erector sweep scenarios/sweep_misalignment_slot.toml --jobs 2
-    Sweep(batch::SweepArgs),
+    Sweep(sweep::SweepArgs),
     /// Measure the costs: model terms, controller update, plant step, full loop, Monte Carlo.
     ///
     /// Example: erector bench --json
@@ -66,74 +65,45 @@ pub enum Command {
     /// Validate a scenario and its URDF without running (exit 0 or 2).
     ///
     /// Example: erector check scenarios/paper.toml
-    Check {
-        scenario: std::path::PathBuf,
-        #[arg(long = "set", value_name = "KEY=VALUE")]
-        sets: Vec<String>,
-    },
+    Check(check::CheckArgs),
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
     match cli.command {
         Command::Model(c) => model::run(c),
         Command::Run(a) => run::run(a),
-        Command::Montecarlo(a) => batch::montecarlo(a),
-        Command::Merge(a) => batch::merge(a),
+        Command::Montecarlo(a) => montecarlo::run(a),
+        Command::Merge(a) => merge::run(a),
         Command::Compare(a) => compare::run(a),
-        Command::Sweep(a) => batch::sweep(a),
+        Command::Sweep(a) => sweep::run(a),
         Command::Bench(a) => bench::run(a),
         Command::Replay(a) => replay::run(a),
-        Command::Check { scenario, sets } => {
-            let text = std::fs::read_to_string(&scenario).map_err(|e| {
-                InputError(format!("{}: cannot read the file: {e}", scenario.display()))
-            })?;
-            if text
-                .lines()
-                .any(|l| l.trim_start().starts_with("[[param]]"))
-            {
-                let (sw, pts, urdf, jobs) = batch::sweep_jobs(&scenario)?;
-                for j in &jobs {
-                    crate::sim::build(&j.scenario, &urdf).map_err(|e| {
-                        InputError(format!("{}: point {}: {e}", scenario.display(), j.index))
-                    })?;
-                }
-                println!(
-                    "{}: ok, sweep '{}', {} points x {} runs over {}",
-                    scenario.display(),
-                    sw.name,
-                    pts.points.len(),
-                    sw.runs_per_point,
-                    pts.keys.join(", ")
-                );
-                return Ok(());
-            }
-            let sc = run::load(&scenario, &sets, None, None)?;
-            let urdf = crate::sim::setup::resolve_urdf(&sc, &scenario);
-            let b = crate::sim::build(&sc, &urdf).map_err(|e| InputError(e.to_string()))?;
-            println!(
-                "{}: ok, scenario '{}', {} contact, {} acting cylinders of {}, URDF {}",
-                scenario.display(),
-                sc.name,
-                if sc.contact == crate::scenario::ContactMode::Engine {
-                    "engine"
-                } else {
-                    "analytic"
-                },
-                b.env.acting.len(),
-                b.env.tips.len(),
-                urdf.display()
-            );
-            Ok(())
-        }
+        Command::Check(a) => check::run(a),
         Command::Plot { dir } => {
-            let figs =
-                crate::report::plot::plot_dir(&dir).map_err(|e| InputError(format!("{e:#}")))?;
+            let figs = crate::report::plot::plot_dir(&dir)
+                .map_err(|e| crate::error::Error::Input(format!("{e:#}")))?;
             println!(
                 "wrote {} in {} (.svg and .png)",
                 figs.join(", "),
                 dir.display()
             );
             Ok(())
+        }
+    }
+}
+
+/// The `--contact` choice.
+#[derive(clap::ValueEnum, Debug, Clone, Copy)]
+pub enum ContactArg {
+    Engine,
+    Analytic,
+}
+
+impl From<ContactArg> for ContactMode {
+    fn from(c: ContactArg) -> ContactMode {
+        match c {
+            ContactArg::Engine => ContactMode::Engine,
+            ContactArg::Analytic => ContactMode::Analytic,
         }
     }
 }
@@ -149,7 +119,26 @@ pub fn parse_list(s: &str) -> Result<Vec<f64>, String> {
         .collect()
 }
 
-/// A run that completed but failed its criteria or diverged: exit code 1.
-#[derive(Debug, thiserror::Error)]
-#[error("{0}")]
-pub struct RunFailed(pub String);
+/// A progress bar on stderr when it is a terminal and not `quiet`.
+pub fn progress_bar(
+    quiet: bool,
+    len: u64,
+    template: &str,
+    msg: String,
+) -> Option<indicatif::ProgressBar> {
+    (!quiet && std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
+        let b = indicatif::ProgressBar::new(len);
+        b.set_style(indicatif::ProgressStyle::with_template(template).unwrap());
+        b.set_message(msg);
+        b
+    })
+}
+
+/// Worker threads: `--jobs`, else every core.
+pub fn jobs(j: Option<usize>) -> usize {
+    j.unwrap_or_else(|| {
+        std::thread::available_parallelism()
+            .map(|n| n.get())
+            .unwrap_or(1)
+    })
+}

@@ -1,6 +1,7 @@
 //! `erector model inspect|check URDF`: what the controller's model makes of a URDF.
-use super::{parse_list, InputError};
+use super::parse_list;
 use crate::dynamics::{self, crba::crba, jacobian, DynData};
+use crate::error::Error;
 use crate::model::RobotModel;
 use clap::{Args, Subcommand};
 use serde::Serialize;
@@ -61,16 +62,16 @@ struct Inspect {
 }
 
 fn load(path: &PathBuf) -> anyhow::Result<RobotModel> {
-    RobotModel::from_file(path).map_err(|e| InputError(e.to_string()).into())
+    RobotModel::from_file(path).map_err(|e| Error::Input(e.to_string()).into())
 }
 
 fn vector(arg: &Option<String>, n: usize, what: &str, file: &PathBuf) -> anyhow::Result<Vec<f64>> {
     match arg {
         None => Ok(vec![0.0; n]),
         Some(s) => {
-            let v = parse_list(s).map_err(|e| InputError(format!("--{what}: {e}")))?;
+            let v = parse_list(s).map_err(|e| Error::Input(format!("--{what}: {e}")))?;
             if v.len() != n || v.iter().any(|x| !x.is_finite()) {
-                return Err(InputError(format!(
+                return Err(Error::Input(format!(
                     "--{what}: expected {n} finite values (the movable joints of {}), got {}",
                     file.display(),
                     v.len()
@@ -115,7 +116,7 @@ pub fn run(cmd: ModelCmd) -> anyhow::Result<()> {
             let qd = vector(&a.qd, n, "qd", &a.urdf)?;
             let frame = m
                 .frame_id(&a.frame)
-                .map_err(|e| InputError(format!("{}: {}", a.urdf.display(), e.issue)))?;
+                .map_err(|e| Error::Input(format!("{}: {}", a.urdf.display(), e.issue)))?;
             let mut d = DynData::new(&m);
             let dm = crba(&m, &mut d, &q).clone();
             let (mut c, mut g, mut f) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);

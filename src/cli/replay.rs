@@ -1,6 +1,6 @@
 //! `erector replay DIR`: a Rerun recording (`.rrd`) of a finished run or compare, and/or
 //! plotters stills of it (`--stills OUTDIR`, no `rerun` feature needed).
-use super::InputError;
+use crate::error::Error;
 use crate::replay::{self, Replay};
 use clap::Args;
 use std::path::{Path, PathBuf};
@@ -26,7 +26,7 @@ pub fn require_rerun(dir: &Path) -> anyhow::Result<()> {
     if replay::HAS_RERUN {
         Ok(())
     } else {
-        Err(InputError(replay::feature_missing(dir)).into())
+        Err(Error::Input(replay::feature_missing(dir)).into())
     }
 }
 
@@ -42,7 +42,7 @@ pub fn load_runs(dir: &Path) -> anyhow::Result<Vec<Replay>> {
 pub fn write_recording(dir: &Path, out: &Path, every: usize, quiet: bool) -> anyhow::Result<()> {
     require_rerun(dir)?;
     if every == 0 {
-        return Err(InputError("--every: must be at least 1".into()).into());
+        return Err(Error::Input("--every: must be at least 1".into()).into());
     }
     let runs = load_runs(dir)?;
     #[cfg(feature = "rerun")]

@@ -1,8 +1,10 @@
 //! `erector run SCENARIO`: one placement, trace and summary.
-use super::InputError;
-use crate::scenario::{self, ContactMode};
-use crate::sim::{self, run::trace_header};
-use crate::trace::TraceWriter;
+use super::ContactArg;
+use crate::error::Error;
+use crate::output::RunDir;
+use crate::report::criteria;
+use crate::scenario;
+use crate::sim::{self, run::trace_schema};
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -36,40 +38,11 @@ pub struct RunArgs {
     pub replay: bool,
 }
 
-#[derive(clap::ValueEnum, Debug, Clone, Copy)]
-pub enum ContactArg {
-    Engine,
-    Analytic,
-}
-
-/// Loads a scenario with the command line's overrides.
-pub fn load(
-    path: &Path,
-    sets: &[String],
-    seed: Option<u64>,
-    contact: Option<ContactArg>,
-) -> anyhow::Result<scenario::Scenario> {
-    let mut sets = sets.to_vec();
-    if let Some(s) = seed {
-        sets.push(format!("seed={s}"));
-    }
-    if let Some(c) = contact {
-        sets.push(format!(
-            "contact=\"{}\"",
-            match c {
-                ContactArg::Engine => "engine",
-                ContactArg::Analytic => "analytic",
-            }
-        ));
-    }
-    scenario::load_scenario(path, &sets).map_err(|e| InputError(e.to_string()).into())
-}
-
 pub fn run(a: RunArgs) -> anyhow::Result<()> {
-    let sc = load(&a.scenario, &a.sets, a.seed, a.contact)?;
+    let sc = scenario::load(&a.scenario, &a.sets, a.seed, a.contact.map(Into::into))?;
     sim::install_interrupt_handler();
     let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
-    let mut built = sim::build(&sc, &urdf).map_err(|e| InputError(e.to_string()))?;
+    let mut built = sim::build(&sc, &urdf)?;
     let out = a
         .out
         .clone()
@@ -77,19 +50,15 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     if a.replay {
         super::replay::require_rerun(&out)?;
     }
-    std::fs::create_dir_all(&out)?;
-    crate::replay::write_scenario_copy(&sc, &urdf, &out)?;
-    let trace_tmp = out.join("trace.csv.partial");
-    let mut trace = TraceWriter::create(&trace_tmp, &trace_header(built.env.acting.len()))?;
-    let bar = (!a.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
-        let b = indicatif::ProgressBar::new(1000);
-        b.set_style(
-            indicatif::ProgressStyle::with_template("{msg} [{bar:40}] {percent}% {elapsed}")
-                .unwrap(),
-        );
-        b.set_message(sc.name.clone());
-        b
-    });
+    let dir = RunDir::create(&out)?;
+    dir.write_scenario(&sc, &urdf)?;
+    let mut trace = dir.trace_writer(&trace_schema(&built))?;
+    let bar = super::progress_bar(
+        a.quiet,
+        1000,
+        "{msg} [{bar:40}] {percent}% {elapsed}",
+        sc.name.clone(),
+    );
     let result = sim::run::run(&mut built, Some(&mut trace), |f| {
         if let Some(b) = &bar {
             b.set_position((f * 1000.0) as u64);
@@ -99,12 +68,8 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
         b.finish_and_clear();
     }
     let result = result?;
-    trace.finish()?;
-    std::fs::rename(&trace_tmp, out.join("trace.csv"))?;
     let s = &result.summary;
-    let tmp = out.join("summary.json.partial");
-    std::fs::write(&tmp, serde_json::to_string_pretty(s)? + "\n")?;
-    std::fs::rename(&tmp, out.join("summary.json"))?;
+    dir.finish(Some(trace), s)?;
     if a.plot {
         crate::report::plot::run_figures(&out)?;
     }
@@ -116,27 +81,26 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     } else if !a.quiet {
         print_summary(s, &out);
     }
+    verdict(s)
+}
+
+/// The run's outcome as an error, if it is not a pass.
+pub fn verdict(s: &crate::report::Summary) -> anyhow::Result<()> {
+    let why = s.stop_reason.clone().unwrap_or_default();
     if !s.complete {
-        return Err(super::RunFailed(format!(
-            "interrupted: {} (trace and summary of what ran are written)",
-            s.stop_reason.clone().unwrap_or_default()
+        return Err(Error::Interrupted(format!(
+            "interrupted: {why} (trace and summary of what ran are written)"
         ))
         .into());
     }
     if !s.stable {
-        return Err(super::RunFailed(format!(
-            "run diverged: {}",
-            s.stop_reason.clone().unwrap_or_default()
-        ))
-        .into());
+        return Err(Error::RunFailed(format!("run diverged: {why}")).into());
     }
     if !s.pass {
-        return Err(super::RunFailed(
-            "run failed its criteria (face angle < 0.005 rad, face gap < 0.01 m)".into(),
-        )
-        .into());
+        return Err(
+            Error::RunFailed(format!("run failed its criteria ({})", criteria::TEXT)).into(),
+        );
     }
-    let _ = ContactMode::Engine;
     Ok(())
 }
 

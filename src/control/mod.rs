@@ -1,52 +1,53 @@
 //! The hybrid position/force/impedance controller of the paper (§3), on the controller's own,
 //! mismatched [`RobotModel`] (Drake style: "the model of the plant for control").
 //!
-//! Control law, per update (each step cites its equation):
-//! 1. kinematics of the model: pose `X_WT`, Jacobian `J` (eq. 11) and `J̇q̇` (eq. 12) of the
-//!    segment frame T over q1..q6 (q0 is fixed during a placement);
-//! 2. the measured contact wrench (F/T in S) moved to T and into the constraint frame C,
-//!    aligned with the acting thrust-cylinder tips (paper Fig. 7: origin at their midpoint,
-//!    y = thrust, x radial, z = x × y);
-//! 3. the selection `S_i` of every force/impedance axis from the C.y force, eq. (16)-(18);
-//! 4. per C axis: position PD eq. (19)-(20) (quaternion error), force PI with inner PD
+//! Control law, per update ([`Controller::update`], each stage a call):
+//! 1. model terms: pose `X_WT`, Jacobian `J` (eq. 11), `J̇q̇` (eq. 12), `D̂`, `Ĉq̇ + φ̂` of
+//!    the segment frame T over the free joints (locked ones, q0 of a placement, excluded);
+//! 2. the F/T reading supervised ([`supervision`]), moved to T and into the constraint frame
+//!    C, which the cylinders' strokes and their geometry place (paper Fig. 7: origin at the
+//!    acting tips' midpoint, y = thrust, x radial, z = x × y);
+//! 3. the contact supervised: a lost contact or an F/T timeout starts a release;
+//! 4. the selection `S_i` of every force/impedance axis from the C.y force, eq. (16)-(18)
+//!    ([`selection`]);
+//! 5. per C axis ([`laws`]): position PD eq. (19)-(20), force PI with inner PD
 //!    eq. (22)-(23), or impedance eq. (24); blended `a = (I - S) a_p + S a_f` (eq. 14, 21);
-//! 5. resolved acceleration eq. (13) `u = J⁻¹(a - J̇q̇)`, damped least squares when `J` is
-//!    ill-conditioned (flagged);
-//! 6. feedback linearization eq. (9) `τ = D̂u + Ĉq̇ + F̂_v q̇ + φ̂ + Jᵀf`, where the paper's
-//!    `f` is the wrench the segment exerts on the environment, i.e. minus the sensed one.
+//! 6. the optional disturbance observer ([`observer`], not in the paper);
+//! 7. feedback linearization ([`linearization`]): eq. (13) `u = J⁻¹(a - J̇q̇)` (damped least
+//!    squares when `J` is ill-conditioned, flagged) and eq. (9) `τ = D̂u + Ĉq̇ + F̂_v q̇ + φ̂ + Jᵀf`,
+//!    the paper's `f` being minus the sensed wrench; efforts clamped to the URDF limits.
 //!
-//! Inputs: [`Measurements`] only (encoders, F/T, cylinder strokes). Output: joint efforts
-//! for q0..q6 (q0's is 0: it is locked). Sign conventions: the sensor reads the wrench of the
-//! environment on the segment, `F`; the paper's laws use `h = -F` (segment on environment)
-//! and `h_d = -f_d` along C.y, so `f_d = 500 N` means "the sensor reads +500 N along C.y".
-//! The force law's position `x` is the segment's displacement relative to the tips since
-//! the force axis engaged (bumpless transfer; the tips move with C).
+//! Inputs: [`Measurements`] only (encoders, F/T, cylinder strokes) and, at build time, the
+//! cylinders' geometry. Output: joint efforts (zero on locked joints). The sensor reads the
+//! wrench `F` of the environment on the segment; the laws use `h = -F` and `h_d = -f_d` along
+//! C.y, so `f_d = 500 N` means "the sensor reads +500 N along C.y". The force law's position
+//! is the segment's displacement relative to the tips since the force axis engaged (bumpless
+//! transfer; the tips move with C).
+pub mod laws;
+pub mod linearization;
+pub mod observer;
+pub mod selection;
+pub mod supervision;
+
+pub use selection::selection;
+
 use crate::dynamics::{jacobian, kinematics, DynData};
 use crate::model::RobotModel;
 use crate::scenario::{self, Law};
+use crate::scene::constraint_frame;
 use crate::sensor::Measurements;
 use crate::Real;
+use laws::AxisState;
 use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
+use observer::DisturbanceObserver;
+use selection::Trigger;
+use supervision::{ContactSupervisor, FtSupervisor, Release};
 
 type V3 = Vector3<Real>;
-
-/// Eq. (16)-(18): the smooth switch `S(f)` for force `f` (N).
-pub fn selection(f: Real, f_ref1: Real, f_ref2: Real, alpha: Real) -> Real {
-    // eq. (16)
-    let phi = if f >= 0.0 { f - f_ref1 } else { f_ref2 - f };
-    if phi < 0.0 {
-        0.0
-    } else {
-        // eq. (17)-(18): 1 - sech(αΦ)
-        1.0 - 2.0 / ((alpha * phi).exp() + (-alpha * phi).exp())
-    }
-}
 
 /// What the controller reports each update (for the trace).
 #[derive(Debug, Clone, Copy, Default)]
 pub struct ControlStatus {
-    /// Joint efforts q0..q6.
-    pub tau: [Real; 7],
     /// Selection diagonal (C axes x, y, z, rx, ry, rz).
     pub s: [Real; 6],
     /// Condition number of the 6x6 Jacobian and whether the damped inverse was used.
@@ -67,152 +68,116 @@ pub struct ControlStatus {
     pub ft_fallback: bool,
 }
 
+/// Where the acting thrust cylinders are: each tip (ball centre) at stroke 0 and the axis it
+/// strokes along (W). The controller's only knowledge of the tips besides their strokes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct CylinderGeometry {
+    pub p0_W: Vec<V3>,
+    pub axis_W: V3,
+}
+
+impl CylinderGeometry {
+    /// Tip positions from the strokes: `p0 + axis · stroke`.
+    pub fn tips_into(&self, strokes: &[Real], out: &mut [V3]) {
+        for ((o, p0), s) in out.iter_mut().zip(&self.p0_W).zip(strokes) {
+            *o = p0 + self.axis_W * *s;
+        }
+    }
+}
+
+/// The frames the controller needs (frame ids of its model) and which joints stay locked.
+#[derive(Debug, Clone)]
+pub struct ControllerSetup {
+    pub segment_frame: usize,
+    pub sensor_frame: usize,
+    /// Joints held during a placement (q0); the other six are the controller's.
+    pub locked: Vec<usize>,
+    pub cylinders: CylinderGeometry,
+}
+
+/// The model's terms at one update, on the free joints.
+struct Terms {
+    J: Matrix6<Real>,
+    D: Matrix6<Real>,
+    jdqd: Vector6<Real>,
+    bias: [Real; 6],
+    p_T: V3,
+    q_T: UnitQuaternion<Real>,
+    R_WT: Matrix3<Real>,
+    p_S: V3,
+    R_WS: Matrix3<Real>,
+    twist: Vector6<Real>,
+}
+
+/// The sensed wrench at one update, moved to T.
+struct Sensed {
+    /// Force in W and torque about T in W.
+    f_W: V3,
+    t_T: V3,
+    /// The same in C, `[f; τ]`.
+    F_C: Vector6<Real>,
+    held: bool,
+}
+
 pub struct Controller {
     model: RobotModel,
     data: DynData,
     cfg: scenario::Controller,
     laws: [Law; 6],
-    seg_frame: usize,
-    sensor_frame: usize,
+    setup: ControllerSetup,
+    /// The six free joints, in order.
+    free: [usize; 6],
     dt: Real,
-    // desired pose (the start pose as estimated at the first update)
+    /// The hold pose (the start pose as estimated at the first update; re-set by a release).
     p_d: Option<(V3, UnitQuaternion<Real>)>,
-    // states
-    force_int: Vector6<Real>,
-    pos_int: Vector6<Real>,
-    // task-space disturbance observer (W, [linear; angular])
-    dob: Vector6<Real>,
-    prev_twist: Option<Vector6<Real>>,
-    prev_a_cmd: Vector6<Real>,
-    x_rel: Vector6<Real>,
+    axes: [AxisState; 6],
     engaged: bool,
     prev_c: Option<V3>,
-    trigger: Option<Real>,
-    last_f: V3,
-    last_t: V3,
-    // F/T supervision: the previous raw reading (frozen test), suspect readings in a row,
-    // and the update at which the fallback to position control began
-    prev_raw: Option<(V3, V3)>,
-    ft_bad_run: u64,
-    // contact supervision: samples in a row with the raw C.y force below the selection
-    // threshold while engaged, and the release (update at which it began, latched for an
-    // F/T fallback) during which S fades out and the force/impedance laws' outputs are held
-    below_run: u64,
-    contact_run: u64,
-    hold_spell: bool,
-    release: Option<(u64, bool)>,
-    a_f_last: Vector6<Real>,
-    // scratch
-    qd6: Vector6<Real>,
-    bias: [Real; 7],
-    fric: [Real; 7],
+    trigger: Trigger,
+    ft: FtSupervisor,
+    contact: ContactSupervisor,
+    dob: Option<DisturbanceObserver>,
+    tips_W: Vec<V3>,
+    fric: Vec<Real>,
+    tau: Vec<Real>,
     updates: u64,
     cond: Real,
-    /// First-order low-pass gains per update, `1 - exp(-2π f T)`, of the selection trigger
-    /// and of the disturbance observer (the rate is fixed, so computed once).
-    trigger_gain: Real,
-    dob_gain: Real,
     pub status: ControlStatus,
 }
 
-/// Solves `a x = b` for a 6×6 `a` by Gaussian elimination with partial pivoting, on the
-/// stack (nalgebra's generic LU with its permutation bookkeeping was a tenth of the
-/// controller update). `None` if a pivot is exactly zero, as nalgebra's `LU::solve`.
-pub fn solve6(a: &Matrix6<Real>, b: &Vector6<Real>) -> Option<Vector6<Real>> {
-    let mut m = [[0.0; 7]; 6];
-    for (r, row) in m.iter_mut().enumerate() {
-        for (c, v) in row.iter_mut().take(6).enumerate() {
-            *v = a[(r, c)];
-        }
-        row[6] = b[r];
-    }
-    for k in 0..6 {
-        let p = (k..6)
-            .max_by(|&i, &j| m[i][k].abs().total_cmp(&m[j][k].abs()))
-            .unwrap_or(k);
-        if m[p][k] == 0.0 {
-            return None;
-        }
-        m.swap(k, p);
-        let inv = 1.0 / m[k][k];
-        for i in k + 1..6 {
-            let f = m[i][k] * inv;
-            if f != 0.0 {
-                for c in k + 1..7 {
-                    m[i][c] -= f * m[k][c];
-                }
-            }
-        }
-    }
-    let mut x = Vector6::zeros();
-    for k in (0..6).rev() {
-        let mut acc = m[k][6];
-        for c in k + 1..6 {
-            acc -= m[k][c] * x[c];
-        }
-        x[k] = acc / m[k][k];
-    }
-    Some(x)
-}
-
-fn quat_err(q_d: &UnitQuaternion<Real>, q: &UnitQuaternion<Real>) -> V3 {
-    // vector part of Q_d Q⁻¹ (W), shortest way round
-    let e = q_d * q.inverse();
-    let v = e.vector().into_owned();
-    if e.w < 0.0 {
-        -v
-    } else {
-        v
-    }
-}
-
 impl Controller {
-    pub fn new(
-        model: RobotModel,
-        cfg: &scenario::Controller,
-        seg_frame: usize,
-        sensor_frame: usize,
-    ) -> Self {
+    pub fn new(model: RobotModel, cfg: &scenario::Controller, setup: ControllerSetup) -> Self {
+        let n = model.nq();
+        let free: Vec<usize> = (0..n).filter(|k| !setup.locked.contains(k)).collect();
+        let free: [usize; 6] = free
+            .try_into()
+            .expect("the controller needs exactly six free joints (checked at setup)");
         let mut data = DynData::new(&model);
-        // q0 is locked during a placement: D's row and column of it are never used
-        data.locked_leading = 1;
+        // the CRBA may skip the rows and columns of leading locked joints: never used
+        data.locked_leading = (0..n).take_while(|k| setup.locked.contains(k)).count();
         let l = &cfg.laws;
         Controller {
-            model,
             data,
             cfg: cfg.clone(),
             laws: [l.x, l.y, l.z, l.rx, l.ry, l.rz],
-            seg_frame,
-            sensor_frame,
+            free,
             dt: 1.0 / cfg.rate_hz,
             p_d: None,
-            force_int: Vector6::zeros(),
-            pos_int: Vector6::zeros(),
-            dob: Vector6::zeros(),
-            prev_twist: None,
-            prev_a_cmd: Vector6::zeros(),
-            x_rel: Vector6::zeros(),
+            axes: [AxisState::default(); 6],
             engaged: false,
             prev_c: None,
-            trigger: None,
-            last_f: V3::zeros(),
-            last_t: V3::zeros(),
-            prev_raw: None,
-            ft_bad_run: 0,
-            below_run: 0,
-            contact_run: 0,
-            hold_spell: false,
-            release: None,
-            a_f_last: Vector6::zeros(),
-            qd6: Vector6::zeros(),
-            bias: [0.0; 7],
-            fric: [0.0; 7],
+            trigger: Trigger::new(cfg.selection.filter_hz, cfg.rate_hz),
+            ft: FtSupervisor::default(),
+            contact: ContactSupervisor::default(),
+            dob: (cfg.dob_hz > 0.0).then(|| DisturbanceObserver::new(cfg.dob_hz, cfg.rate_hz)),
+            tips_W: vec![V3::zeros(); setup.cylinders.p0_W.len()],
+            fric: vec![0.0; n],
+            tau: vec![0.0; n],
             updates: 0,
             cond: 1.0,
-            trigger_gain: 1.0
-                - (-std::f64::consts::TAU * cfg.selection.filter_hz / cfg.rate_hz).exp(),
-            dob_gain: 1.0 - (-std::f64::consts::TAU * cfg.dob_hz / cfg.rate_hz).exp(),
             status: ControlStatus::default(),
+            setup,
+            model,
         }
     }
 
@@ -220,324 +185,254 @@ impl Controller {
         &self.model
     }
 
-    /// One controller update; returns the joint efforts (q0..q6).
+    /// The joint efforts of the last update (every joint; zero on locked ones).
+    pub fn tau(&self) -> &[Real] {
+        &self.tau
+    }
+
+    /// One controller update: the stages of the module header, in order.
     pub fn update(&mut self, m: &Measurements) -> &ControlStatus {
+        let terms = self.model_terms(&m.q, &m.qd);
+        let (p_C, R_WC) = self.constraint_frame(&m.strokes, &terms.p_T);
+        let sensed = self.sense_wrench(m, &terms, &R_WC);
+        let (hold_laws, gain) = self.supervise(&sensed, &terms);
+        let s_y = gain * self.select(sensed.F_C[1]);
+        let (a_C, s) = self.laws(&terms, &sensed, p_C, &R_WC, s_y, hold_laws);
+        let a_W = self.task_command(&a_C, &R_WC, &terms.twist);
+        let (damped, saturated) = self.linearize(&terms, &sensed, &a_W, &m.qd);
+        self.updates += 1;
+        let F = &sensed.F_C;
+        self.status = ControlStatus {
+            s,
+            cond: self.cond,
+            damped,
+            saturated,
+            p_WT: terms.p_T,
+            R_WT: terms.R_WT,
+            wrench_C: [F[0], F[1], F[2], F[3], F[4], F[5]],
+            a_C: [a_C[0], a_C[1], a_C[2], a_C[3], a_C[4], a_C[5]],
+            ft_held: sensed.held,
+            ft_fallback: self.contact.fallback(),
+        };
+        &self.status
+    }
+
+    /// Stage 1: the model's terms in one pass (RNEA with q̈ = 0, CRBA, J, J̇q̇), eq. (9),
+    /// (11), (12), restricted to the free joints.
+    fn model_terms(&mut self, q: &[Real], qd: &[Real]) -> Terms {
+        let seg = self.setup.segment_frame;
+        let jdqd = jacobian::all_terms(&self.model, &mut self.data, q, qd, seg);
+        let f = &self.free;
+        let J = Matrix6::from_fn(|r, k| self.data.jacobian[(r, f[k])]);
+        let D = Matrix6::from_fn(|r, k| self.data.mass_matrix[(f[r], f[k])]);
+        let bias = std::array::from_fn(|k| self.data.tau[f[k]]);
+        let x_wt = kinematics::frame_pose(&self.model, &self.data, seg);
+        let x_ws = kinematics::frame_pose(&self.model, &self.data, self.setup.sensor_frame);
+        let qd6 = Vector6::from_fn(|k, _| qd[f[k]]);
+        Terms {
+            J,
+            D,
+            jdqd,
+            bias,
+            p_T: x_wt.pos,
+            q_T: UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x_wt.rot)),
+            R_WT: x_wt.rot,
+            p_S: x_ws.pos,
+            R_WS: x_ws.rot,
+            twist: J * qd6,
+        }
+    }
+
+    /// Stage 2a: C from the tips, which the strokes and the cylinder geometry give.
+    fn constraint_frame(&mut self, strokes: &[Real], p_T: &V3) -> (V3, Matrix3<Real>) {
+        self.setup.cylinders.tips_into(strokes, &mut self.tips_W);
+        constraint_frame(&self.tips_W, p_T)
+    }
+
+    /// Stage 2b: the supervised F/T reading, moved to T (W) and into C.
+    fn sense_wrench(&mut self, m: &Measurements, x: &Terms, R_WC: &Matrix3<Real>) -> Sensed {
+        let held = self.ft.check(&m.ft);
+        let f_W = x.R_WS * self.ft.force_S;
+        let t_T = x.R_WS * self.ft.torque_S + (x.p_S - x.p_T).cross(&f_W);
+        let rc = R_WC.transpose();
+        let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_T).iter()).copied());
+        Sensed {
+            f_W,
+            t_T,
+            F_C,
+            held,
+        }
+    }
+
+    /// Stage 3: contact and F/T supervision. Returns (the laws' outputs held, the release's
+    /// gain on S).
+    fn supervise(&mut self, w: &Sensed, x: &Terms) -> (bool, Real) {
         let c = &self.cfg;
-        let (q, qd) = (&m.q[..], &m.qd[..]);
-        // 1. model terms in one pass (RNEA with q̈ = 0, CRBA, J, J̇q̇): eq. (9), (11), (12)
-        let jdqd = jacobian::all_terms(&self.model, &mut self.data, q, qd, self.seg_frame);
-        let mut J = Matrix6::zeros();
-        let mut D6 = Matrix6::zeros();
-        for r in 0..6 {
-            for k in 0..6 {
-                J[(r, k)] = self.data.jacobian[(r, k + 1)];
-                D6[(r, k)] = self.data.mass_matrix[(r + 1, k + 1)];
+        let lost = self
+            .contact
+            .observe(self.engaged, w.held, w.F_C[1], c, self.dt);
+        let timed_out = self.ft.timed_out(self.dt, c.ft_timeout_s);
+        if let Some(fallback) = self.contact.begins(timed_out, self.dt, c.contact_loss_s) {
+            // hold the pose the segment has now (bumpless) on every axis, fade S out
+            self.contact.release = Some(Release {
+                since: self.updates,
+                fallback,
+            });
+            self.p_d = Some((x.p_T, x.q_T));
+            for a in &mut self.axes {
+                a.pos_int = 0.0;
             }
         }
-        for k in 0..7 {
-            self.bias[k] = self.data.tau[k];
+        self.p_d.get_or_insert((x.p_T, x.q_T));
+        let (gain, ended) = self.contact.gain(self.updates, self.dt, c);
+        if ended {
+            // a completed contact release: the selection starts afresh
+            self.engaged = false;
+            self.trigger.reset();
+            for a in &mut self.axes {
+                a.force_int = 0.0;
+            }
         }
-        let x_wt = kinematics::frame_pose(&self.model, &self.data, self.seg_frame);
-        let x_ws = kinematics::frame_pose(&self.model, &self.data, self.sensor_frame);
-        for k in 0..6 {
-            self.qd6[k] = qd[k + 1];
-        }
-        let twist = J * self.qd6;
-        let (v_T, w_T) = (
-            twist.fixed_rows::<3>(0).into_owned(),
-            twist.fixed_rows::<3>(3).into_owned(),
-        );
-        let p_T = x_wt.pos;
-        let q_T = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x_wt.rot));
-        // 2. the sensed wrench, supervised: a lost (NaN), frozen (bit-identical to the last
-        // reading and non-zero: a live sensor's noise and the contact's motion never repeat
-        // to the bit, while free motion reads exactly 0) or saturated reading is replaced by
-        // the last good one; `ft_timeout_s` of them in a row start the position fallback
-        let (f_raw, t_raw) = (m.ft.force_S, m.ft.torque_S);
-        let finite = f_raw.iter().chain(t_raw.iter()).all(|v| v.is_finite());
-        let frozen = finite
-            && self.prev_raw == Some((f_raw, t_raw))
-            && f_raw.iter().chain(t_raw.iter()).any(|v| *v != 0.0);
-        if finite {
-            self.prev_raw = Some((f_raw, t_raw));
-        }
-        let held = !m.ft.valid || !finite || frozen || m.ft.saturated;
-        if held {
-            self.ft_bad_run += 1;
-        } else {
-            self.ft_bad_run = 0;
-            self.last_f = f_raw;
-            self.last_t = t_raw;
-        }
-        // a release to begin at this sample: Some(true) = the F/T fallback (latched)
-        let mut begin: Option<bool> = (!matches!(self.release, Some((_, true)))
-            && self.ft_bad_run as Real * self.dt >= c.ft_timeout_s - 1e-12)
-            .then_some(true);
-        let f_W = x_ws.rot * self.last_f;
-        let t_T = x_ws.rot * self.last_t + (x_ws.pos - p_T).cross(&f_W);
-        // the constraint frame C from the acting tips
-        let (p_C, R_WC) = constraint_frame(&m.tips_W, &p_T);
+        (self.contact.holds_laws(lost), gain)
+    }
+
+    /// Stage 4: eq. (16)-(18) on the filtered C.y force.
+    fn select(&mut self, f_cy: Real) -> Real {
+        let f = self.trigger.update(f_cy);
+        let s = &self.cfg.selection;
+        selection(f, s.f_ref1_n, s.f_ref2_n, s.alpha_per_n)
+    }
+
+    /// Stage 5: the laws of every C axis, blended by S (eq. 14, 21). Returns `a` in C and
+    /// the selection diagonal.
+    fn laws(
+        &mut self,
+        x: &Terms,
+        w: &Sensed,
+        p_C: V3,
+        R_WC: &Matrix3<Real>,
+        s_y: Real,
+        hold: bool,
+    ) -> (Vector6<Real>, [Real; 6]) {
+        let c = &self.cfg;
+        let rc = R_WC.transpose();
+        // errors in C: pose towards the hold pose, velocity absolute and (for the force law)
+        // relative to the moving C
         let v_C = match self.prev_c {
             Some(prev) => (p_C - prev) / self.dt,
             None => V3::zeros(),
         };
         self.prev_c = Some(p_C);
-        let rc = R_WC.transpose();
-        let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_T).iter()).copied());
-        // contact lost (the raw C.y force inside eq. (16)'s dead band (f_ref2, f_ref1) for
-        // `contact_loss_s`, longer than the tips' bounces on first contact): release
-        let lost =
-            self.engaged && !held && F_C[1] < c.selection.f_ref1_n && F_C[1] > c.selection.f_ref2_n;
-        if lost {
-            if self.below_run == 0 {
-                // a loss after a settled contact (10 × contact_loss_s without one) holds
-                // the laws' outputs from before it; the bounces of a first contact do not
-                self.hold_spell =
-                    self.contact_run as Real * self.dt >= 10.0 * c.contact_loss_s - 1e-12;
-            }
-            self.below_run += 1;
-            self.contact_run = 0;
-        } else {
-            self.below_run = 0;
-            self.contact_run = if self.engaged {
-                self.contact_run + 1
-            } else {
-                0
-            };
-        }
-        if begin.is_none()
-            && self.release.is_none()
-            && self.below_run as Real * self.dt >= c.contact_loss_s - 1e-12
-        {
-            begin = Some(false);
-        }
-        if let Some(latched) = begin {
-            // hold the pose the segment has now (bumpless) on every axis, fade S out
-            self.release = Some((self.updates, latched));
-            self.p_d = Some((p_T, q_T));
-            self.pos_int = Vector6::zeros();
-        }
-        let (p_d, q_d) = *self.p_d.get_or_insert((p_T, q_T));
-        // the release's gain on S: 1 → 0 along a half cosine over its ramp; once a contact
-        // release is complete the selection starts afresh (a new contact engages again)
-        let release_gain = match self.release {
-            None => 1.0,
-            Some((k0, latched)) => {
-                let ramp = if latched {
-                    c.ft_fallback_ramp_s
-                } else {
-                    c.release_ramp_s
-                };
-                let r = (self.updates - k0) as Real * self.dt / ramp.max(1e-12);
-                if r >= 1.0 && !latched {
-                    self.release = None;
-                    self.engaged = false;
-                    self.trigger = Some(0.0);
-                    self.force_int = Vector6::zeros();
-                }
-                0.5 * (1.0 + (std::f64::consts::PI * r.min(1.0)).cos())
-            }
-        };
-        // after a settled contact is lost, and while released, the force and impedance
-        // laws' outputs are held at their values from before the loss (their reaction to a
-        // vanished force, eq. 23: P_f · 500 N = 2.5 m/s², would be a step) and faded out
-        // with S
-        let hold_laws = self.release.is_some() || (lost && self.hold_spell);
-        let h = -F_C; // the paper's f: segment on environment
-                      // errors in C: position/orientation (absolute, towards the start pose) and relative
-                      // velocity with respect to the moving C for the force law
-        let e_p = rc * (p_d - p_T);
-        let e_o = rc * quat_err(&q_d, &q_T);
+        let (p_d, q_d) = self.p_d.expect("set by the supervision stage");
+        let e_p = rc * (p_d - x.p_T);
+        let e_o = rc * laws::quat_err(&q_d, &x.q_T);
         let e = Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z);
+        let (v_T, w_T) = (x.twist.fixed_rows::<3>(0), x.twist.fixed_rows::<3>(3));
         let vel = Vector6::from_iterator((rc * v_T).iter().chain((rc * w_T).iter()).copied());
         let v_Cc = rc * v_C;
         let vel_rel = vel - Vector6::new(v_Cc.x, v_Cc.y, v_Cc.z, 0.0, 0.0, 0.0);
-        // 3. selection, eq. (16)-(18), triggered by the C.y force (low-passed)
-        let f_trig = match (self.trigger, c.selection.filter_hz > 0.0) {
-            (Some(prev), true) => prev + (F_C[1] - prev) * self.trigger_gain,
-            _ => F_C[1],
-        };
-        self.trigger = Some(f_trig);
-        let s_y = release_gain
-            * selection(
-                f_trig,
-                c.selection.f_ref1_n,
-                c.selection.f_ref2_n,
-                c.selection.alpha_per_n,
-            );
         if s_y > 0.0 && !self.engaged {
             self.engaged = true;
-            self.x_rel = Vector6::zeros();
+            for a in &mut self.axes {
+                a.x_rel = 0.0;
+            }
         }
         if self.engaged {
-            self.x_rel += vel_rel * self.dt;
+            for (a, v) in self.axes.iter_mut().zip(vel_rel.iter()) {
+                a.x_rel += v * self.dt;
+            }
         }
-        // 4. the laws, per C axis
-        let g = &c.position;
-        let fg = &c.force;
-        let ig = &c.impedance;
+        let h = -w.F_C; // the paper's f: segment on environment
         let mut a = Vector6::zeros();
         let mut s_diag = [0.0; 6];
         for i in 0..6 {
-            let lin = i < 3;
-            let (p_gain, d_gain) = if lin { (g.p_l, g.d_l) } else { (g.p_o, g.d_o) };
-            // eq. (19)/(20): PD towards the desired pose (ẍ_d = ω̇_d = 0, ẋ_d = ω_d = 0)
-            let mut a_p = d_gain * (-vel[i]) + p_gain * e[i];
-            if self.laws[i] == Law::Position && c.position_ki > 0.0 {
-                self.pos_int[i] += e[i] * self.dt;
-                a_p += c.position_ki * self.pos_int[i];
-            }
-            let s_i = if self.laws[i] == Law::Position {
-                0.0
+            let g = &c.position;
+            let (p_gain, d_gain) = if i < 3 {
+                (g.p_l, g.d_l)
             } else {
-                s_y
+                (g.p_o, g.d_o)
             };
+            let law = self.laws[i];
+            let st = &mut self.axes[i];
+            let mut a_p = laws::position(e[i], vel[i], p_gain, d_gain);
+            if law == Law::Position && c.position_ki > 0.0 {
+                st.pos_int += e[i] * self.dt;
+                a_p += c.position_ki * st.pos_int;
+            }
+            let s_i = if laws::selected(law) { s_y } else { 0.0 };
             s_diag[i] = s_i;
-            let a_f = match self.laws[i] {
-                _ if hold_laws => self.a_f_last[i],
+            let a_f = match law {
+                _ if hold => st.a_f_last,
                 Law::Position => 0.0,
                 Law::Force => {
-                    // eq. (23): x_c = P_fp⁻¹(P_f(f_d - f) + P_I ∫(f_d - f)); eq. (22)
                     let h_d = if i == 1 { -c.f_d_n } else { 0.0 };
-                    let ef = h_d - h[i];
-                    self.force_int[i] += s_i * ef * self.dt;
-                    let x_c = (fg.p_f * ef + fg.p_i * self.force_int[i]) / fg.p_fp;
-                    -fg.d_f * vel_rel[i] + fg.p_fp * (x_c - self.x_rel[i])
+                    let e_f = h_d - h[i];
+                    st.force_int += s_i * e_f * self.dt;
+                    laws::force(e_f, st.force_int, vel_rel[i], st.x_rel, &c.force)
                 }
                 Law::Impedance => {
-                    // eq. (24): ẍ_d + M⁻¹(D(ẋ_d - ẋ) + P(x_d - x) - f)
-                    let (mi, di, pi) = if lin {
-                        (ig.m_li, ig.d_li, ig.p_li)
-                    } else {
-                        (ig.m_oi, ig.d_oi, ig.p_oi)
-                    };
-                    (di * (-vel[i]) + pi * e[i] - h[i]) / mi
+                    let (m, d, p) = laws::impedance_gains(&c.impedance, i);
+                    laws::impedance(e[i], vel[i], h[i], m, d, p)
                 }
             };
-            if !hold_laws {
-                self.a_f_last[i] = a_f;
+            if !hold {
+                st.a_f_last = a_f;
             }
             a[i] = (1.0 - s_i) * a_p + s_i * a_f;
         }
-        // back to W: a_W = diag(R_WC, R_WC) a_C
+        (a, s_diag)
+    }
+
+    /// Stage 6: the command in W, `a_W = diag(R_WC, R_WC) a_C`, less the observer's estimate.
+    fn task_command(
+        &mut self,
+        a: &Vector6<Real>,
+        R_WC: &Matrix3<Real>,
+        twist: &Vector6<Real>,
+    ) -> Vector6<Real> {
         let al = R_WC * a.fixed_rows::<3>(0);
         let ao = R_WC * a.fixed_rows::<3>(3);
         let mut a_W = Vector6::new(al.x, al.y, al.z, ao.x, ao.y, ao.z);
-        // optional disturbance observer (not in the paper): the model predicts ẍ = a_cmd, so
-        // (ẋ_k - ẋ_{k-1})/T - a_cmd,k-1 is the residual of eq. (9) on the mismatched model
-        if c.dob_hz > 0.0 {
-            if let Some(prev) = self.prev_twist {
-                let r = (twist - prev) / self.dt - self.prev_a_cmd;
-                self.dob += (r - self.dob) * self.dob_gain;
-            }
-            self.prev_twist = Some(twist);
-            a_W -= self.dob;
-            self.prev_a_cmd = a_W;
+        if let Some(o) = &mut self.dob {
+            o.apply(twist, &mut a_W, self.dt);
         }
-        // 5. eq. (13), damped least squares near singularities (the condition number from
-        // an SVD every 50th update: J changes little in 50 ms, at the placement's joint
-        // speeds of at most a few mrad, and one SVD costs about half an update)
-        let rhs = a_W - jdqd;
+        a_W
+    }
+
+    /// Stage 7: eq. (13) and eq. (9); writes the efforts. Returns (damped, saturated).
+    fn linearize(
+        &mut self,
+        x: &Terms,
+        w: &Sensed,
+        a_W: &Vector6<Real>,
+        qd: &[Real],
+    ) -> (bool, bool) {
+        let c = &self.cfg;
+        // the condition number from an SVD every 50th update: J changes little in 50 ms at
+        // the placement's joint speeds (a few mrad/s), and one SVD costs half an update
         if self.updates % 50 == 0 {
-            let sv = J.singular_values();
+            let sv = x.J.singular_values();
             self.cond = sv.max() / sv.min().max(1e-300);
         }
-        self.updates += 1;
-        let cond = self.cond;
-        let damped = cond > c.cond_max;
-        let u = if damped {
-            let l2 = c.damping_lambda * c.damping_lambda;
-            let jjt = J * J.transpose() + Matrix6::identity() * l2;
-            J.transpose() * solve6(&jjt, &rhs).unwrap_or_else(Vector6::zeros)
-        } else {
-            solve6(&J, &rhs).unwrap_or_else(Vector6::zeros)
-        };
-        // 6. eq. (9) with the model's D̂, Ĉq̇ + φ̂ (RNEA with q̈ = 0), F̂_v q̇, and -Jᵀ F
+        let damped = self.cond > c.cond_max;
+        let u =
+            linearization::resolved_acceleration(&x.J, &(a_W - x.jdqd), damped, c.damping_lambda);
         self.model.friction(qd, &mut self.fric);
-        let F_W = Vector6::new(f_W.x, f_W.y, f_W.z, t_T.x, t_T.y, t_T.z);
-        let tau6 = D6 * u - J.transpose() * F_W;
+        let F_W = Vector6::new(w.f_W.x, w.f_W.y, w.f_W.z, w.t_T.x, w.t_T.y, w.t_T.z);
+        let fric = std::array::from_fn(|k| self.fric[self.free[k]]);
+        let tau6 = linearization::joint_efforts(&x.D, &u, &x.J, &F_W, &x.bias, &fric);
         let mut saturated = false;
-        let mut tau = [0.0; 7];
-        for k in 0..6 {
-            let j = &self.model.joints[k + 1];
-            let t = tau6[k] + self.bias[k + 1] + self.fric[k + 1];
-            if t.abs() > j.effort {
-                saturated = true;
-            }
-            tau[k + 1] = if c.saturate_efforts {
-                t.clamp(-j.effort, j.effort)
+        self.tau.fill(0.0);
+        for (k, t) in tau6.into_iter().enumerate() {
+            let j = self.free[k];
+            let limit = self.model.joints[j].effort;
+            saturated |= t.abs() > limit;
+            self.tau[j] = if c.saturate_efforts {
+                t.clamp(-limit, limit)
             } else {
                 t
             };
         }
-        self.status = ControlStatus {
-            tau,
-            s: s_diag,
-            cond,
-            damped,
-            saturated,
-            p_WT: p_T,
-            R_WT: x_wt.rot,
-            wrench_C: [F_C[0], F_C[1], F_C[2], F_C[3], F_C[4], F_C[5]],
-            a_C: [a[0], a[1], a[2], a[3], a[4], a[5]],
-            ft_held: held,
-            ft_fallback: matches!(self.release, Some((_, true))),
-        };
-        &self.status
-    }
-}
-
-/// The constraint frame C (paper Fig. 7): origin at the midpoint of the acting tips, y along
-/// the thrust (W.y), x radial through the midpoint, z = x × y. Without tips, C sits at the
-/// segment with x radial through it.
-pub fn constraint_frame(tips_W: &[V3], p_T: &V3) -> (V3, Matrix3<Real>) {
-    let p = if tips_W.is_empty() {
-        *p_T
-    } else {
-        tips_W.iter().fold(V3::zeros(), |s, t| s + t) / tips_W.len() as Real
-    };
-    let y = V3::y();
-    let mut x = V3::new(p.x, 0.0, p.z);
-    if x.norm() < 1e-9 {
-        x = V3::z();
-    }
-    x.normalize_mut();
-    let z = x.cross(&y);
-    (p, Matrix3::from_columns(&[x, y, z]))
-}
-
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use rand::{Rng, SeedableRng};
-
-    /// `solve6` against nalgebra's LU on random and badly scaled 6×6 systems: the residual
-    /// `|A x - b|` within 1e-9 of `|A| |x|` (round-off of partial pivoting at these
-    /// condition numbers, below 1e6), and `None` exactly when a row is zero.
-    #[test]
-    fn solve6_matches_lu_and_reports_a_singular_matrix() {
-        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(3);
-        for k in 0..500 {
-            let mut a = Matrix6::from_fn(|_, _| rng.random_range(-1.0..1.0));
-            if k % 5 == 0 {
-                // rows of the erector's J differ by 10³ (m/rad against rad/rad)
-                for c in 0..6 {
-                    a[(0, c)] *= 1e3;
-                }
-            }
-            let b = Vector6::from_fn(|_, _| rng.random_range(-10.0..10.0));
-            let x = solve6(&a, &b).expect("a random matrix is regular");
-            let y = a.lu().solve(&b).unwrap();
-            let scale = a.abs().max() * x.abs().max();
-            assert!((a * x - b).abs().max() < 1e-9 * scale, "residual, draw {k}");
-            assert!(
-                (x - y).abs().max() < 1e-6 * y.abs().max(),
-                "vs LU, draw {k}"
-            );
-        }
-        let mut a = Matrix6::<Real>::identity();
-        a.row_mut(4).fill(0.0);
-        assert!(solve6(&a, &Vector6::repeat(1.0)).is_none());
-        assert!(a.lu().solve(&Vector6::repeat(1.0)).is_none());
+        (damped, saturated)
     }
 }

@@ -10,6 +10,7 @@
 pub mod crba;
 pub mod jacobian;
 pub mod kinematics;
+pub mod linalg;
 pub mod rnea;
 pub mod spatial;
 

@@ -87,3 +87,9 @@ impl ModelError {
         self
     }
 }
+
+impl From<ModelError> for crate::error::Error {
+    fn from(e: ModelError) -> Self {
+        crate::error::Error::Input(e.to_string())
+    }
+}

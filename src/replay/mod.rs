@@ -4,10 +4,11 @@
 //!
 //! Where everything comes from (nothing is re-simulated):
 //! - `DIR/scenario.toml`, the resolved scenario `run` and `compare` write next to the trace
-//!   (its `urdf` relative to `DIR`): the URDF (the erector's `<collision>` shapes, the nominal
-//!   model for forward kinematics), the segment sector, the ring (8 pieces at their built,
-//!   misaligned pose) and the 16 thrust cylinders (their stroke-0 tip positions);
-//! - `DIR/trace.csv`, read by column name: `q` (truth, posed through our forward kinematics
+//!   (its `urdf` relative to `DIR`): the URDF (the erector's `<collision>` shapes, the model
+//!   for forward kinematics), and through [`crate::scene::Layout`], the same geometry code
+//!   the plant is built from, the segment sector, the ring (its pieces at their built,
+//!   misaligned pose) and the thrust cylinders (their stroke-0 tip positions);
+//! - `DIR/trace.csv`, read through the trace schema ([`crate::trace::schema`]): `q` (truth, posed through our forward kinematics
 //!   on the nominal model, which is the URDF the rapier truth was built from), the true
 //!   segment pose `seg_*` and the controller's estimate `est_*` (position in W, rotation
 //!   vector of `R_WT(t) R_WT(0)ᵀ`), the tips' strokes, each contact source's force on the
@@ -15,7 +16,7 @@
 //!
 //! Frames: W tunnel frame (+y along the tunnel towards the ring, +z up); T segment frame at
 //! its COG; C constraint frame (origin at the acting tips' midpoint, x radial, y thrust,
-//! z = x × y, [`crate::control::constraint_frame`]). The ring face is drawn at its built
+//! z = x × y, [`crate::scene::constraint_frame`]). The ring face is drawn at its built
 //! pose: on its axial mount (engine mode) it moves by force / `ring.mount_stiffness_n_m`,
 //! well under a millimetre, which the trace does not record.
 pub mod stills;
@@ -23,13 +24,18 @@ pub mod stills;
 #[cfg(feature = "rerun")]
 pub mod rerun;
 
-use crate::cli::InputError;
-use crate::dynamics::{kinematics, DynData};
+pub mod mesh;
+
+pub use mesh::{box_mesh, cylinder_mesh, sector_mesh, sphere_mesh, LinkShape, Mesh};
+
+use crate::dynamics::{kinematics, DynData, Xform};
+use crate::error::Error;
 use crate::model::{Iso, RobotModel};
-use crate::scene::{RingGeometry, Sector};
+use crate::report::criteria;
+use crate::scene::{constraint_frame, Layout, RingGeometry, Sector};
+use crate::trace::{Mode, Trace};
 use crate::Real;
-use nalgebra::{Matrix3, Point3, Rotation3, Translation3, UnitQuaternion, Vector3};
-use std::collections::HashMap;
+use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
 use std::path::{Path, PathBuf};
 
 type V3 = Vector3<Real>;
@@ -46,7 +52,14 @@ pub fn feature_missing(dir: &Path) -> String {
 pub const HAS_RERUN: bool = cfg!(feature = "rerun");
 
 fn input(msg: String) -> anyhow::Error {
-    InputError(msg).into()
+    Error::Input(msg).into()
+}
+
+fn iso(x: &Xform) -> Iso {
+    Iso::from_parts(
+        Translation3::from(x.pos),
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x.rot)),
+    )
 }
 
 /// The run directories under `dir`: `dir` itself when it holds a `trace.csv` (a `run`), or
@@ -82,363 +95,6 @@ fn summary_field(dir: &Path, key: &str) -> Option<String> {
     let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
     v.get(key)?.as_str().map(String::from)
-}
-
-/// A trace read whole, columns addressed by name.
-pub struct Trace {
-    pub path: PathBuf,
-    pub header: Vec<String>,
-    index: HashMap<String, usize>,
-    /// Row-major numbers; the `mode` column is NaN here, its labels are in `modes`.
-    pub rows: Vec<Vec<Real>>,
-    pub modes: Vec<String>,
-}
-
-impl Trace {
-    pub fn read(path: &Path) -> anyhow::Result<Trace> {
-        let text = std::fs::read_to_string(path)
-            .map_err(|e| input(format!("{}: cannot read the file: {e}", path.display())))?;
-        let mut lines = text.lines();
-        let header: Vec<String> = lines
-            .next()
-            .unwrap_or_default()
-            .split(',')
-            .map(String::from)
-            .collect();
-        let index: HashMap<String, usize> = header
-            .iter()
-            .enumerate()
-            .map(|(i, h)| (h.clone(), i))
-            .collect();
-        let mode_col = index.get("mode").copied();
-        let mut rows = Vec::new();
-        let mut modes = Vec::new();
-        for (n, line) in lines.enumerate() {
-            if line.is_empty() {
-                continue;
-            }
-            let cells: Vec<&str> = line.split(',').collect();
-            if cells.len() != header.len() {
-                return Err(input(format!(
-                    "{}: line {}: {} values for {} columns",
-                    path.display(),
-                    n + 2,
-                    cells.len(),
-                    header.len()
-                )));
-            }
-            let mut row = Vec::with_capacity(cells.len());
-            for (i, c) in cells.iter().enumerate() {
-                if Some(i) == mode_col {
-                    modes.push(c.to_string());
-                    row.push(Real::NAN);
-                    continue;
-                }
-                row.push(c.parse::<Real>().map_err(|_| {
-                    input(format!(
-                        "{}: line {}: column {}: '{c}' is not a number",
-                        path.display(),
-                        n + 2,
-                        header[i]
-                    ))
-                })?);
-            }
-            rows.push(row);
-        }
-        if mode_col.is_none() {
-            modes = vec![String::new(); rows.len()];
-        }
-        let t = Trace {
-            path: path.into(),
-            header,
-            index,
-            rows,
-            modes,
-        };
-        t.col("t_s")?;
-        Ok(t)
-    }
-
-    /// Index of column `name`, or a bad-input error naming the file.
-    pub fn col(&self, name: &str) -> anyhow::Result<usize> {
-        self.index
-            .get(name)
-            .copied()
-            .ok_or_else(|| input(format!("{}: no column '{name}'", self.path.display())))
-    }
-
-    /// Index of the one column whose name starts with `prefix` (`q3_` finds `q3_m`).
-    pub fn col_prefix(&self, prefix: &str) -> anyhow::Result<usize> {
-        self.header
-            .iter()
-            .position(|h| h.starts_with(prefix))
-            .ok_or_else(|| {
-                input(format!(
-                    "{}: no column starting with '{prefix}'",
-                    self.path.display()
-                ))
-            })
-    }
-
-    pub fn has(&self, name: &str) -> bool {
-        self.index.contains_key(name)
-    }
-
-    pub fn len(&self) -> usize {
-        self.rows.len()
-    }
-
-    pub fn is_empty(&self) -> bool {
-        self.rows.is_empty()
-    }
-
-    /// The whole column `name`.
-    pub fn column(&self, name: &str) -> anyhow::Result<Vec<Real>> {
-        let i = self.col(name)?;
-        Ok(self.rows.iter().map(|r| r[i]).collect())
-    }
-
-    pub fn times(&self) -> Vec<Real> {
-        let i = self.index["t_s"];
-        self.rows.iter().map(|r| r[i]).collect()
-    }
-
-    /// Number of acting tips traced (`tip0_fx_n`, `tip1_fx_n`, ...).
-    pub fn n_tips(&self) -> usize {
-        (0..)
-            .take_while(|k| self.has(&format!("tip{k}_fx_n")))
-            .count()
-    }
-}
-
-/// A convex, planar polygon mesh (faces as vertex index loops, counter-clockwise seen from
-/// outside), in the frame of whatever it belongs to.
-#[derive(Debug, Clone, Default)]
-pub struct Mesh {
-    pub vertices: Vec<V3>,
-    pub faces: Vec<Vec<usize>>,
-}
-
-impl Mesh {
-    /// Adds a face from points, flipped if needed so that its normal points along `outward`.
-    fn face(&mut self, pts: &[V3], outward: &V3) {
-        let n = (pts[1] - pts[0]).cross(&(pts[2] - pts[0]));
-        let base = self.vertices.len();
-        let mut idx: Vec<usize> = (base..base + pts.len()).collect();
-        if n.dot(outward) < 0.0 {
-            idx.reverse();
-        }
-        self.vertices.extend_from_slice(pts);
-        self.faces.push(idx);
-    }
-
-    pub fn transformed(&self, x: &Iso) -> Mesh {
-        Mesh {
-            vertices: self
-                .vertices
-                .iter()
-                .map(|v| x.transform_point(&Point3::from(*v)).coords)
-                .collect(),
-            faces: self.faces.clone(),
-        }
-    }
-
-    pub fn append(&mut self, other: &Mesh) {
-        let base = self.vertices.len();
-        self.vertices.extend_from_slice(&other.vertices);
-        self.faces.extend(
-            other
-                .faces
-                .iter()
-                .map(|f| f.iter().map(|i| i + base).collect()),
-        );
-    }
-
-    /// Unit normal of face `f` (Newell's method).
-    pub fn normal(&self, f: &[usize]) -> V3 {
-        let mut n = V3::zeros();
-        for (k, &i) in f.iter().enumerate() {
-            let a = self.vertices[i];
-            let b = self.vertices[f[(k + 1) % f.len()]];
-            n += a.cross(&b);
-        }
-        n.try_normalize(1e-15).unwrap_or_else(V3::z)
-    }
-
-    /// Flat-shaded triangles: (positions, normals, triangle indices), each face's vertices
-    /// its own so that every triangle carries its face normal.
-    pub fn triangles(&self) -> (Vec<[f32; 3]>, Vec<[f32; 3]>, Vec<[u32; 3]>) {
-        let (mut p, mut n, mut t) = (Vec::new(), Vec::new(), Vec::new());
-        for f in &self.faces {
-            let nf = self.normal(f);
-            let base = p.len() as u32;
-            for &i in f {
-                let v = self.vertices[i];
-                p.push([v.x as f32, v.y as f32, v.z as f32]);
-                n.push([nf.x as f32, nf.y as f32, nf.z as f32]);
-            }
-            for k in 1..f.len() as u32 - 1 {
-                t.push([base, base + k, base + k + 1]);
-            }
-        }
-        (p, n, t)
-    }
-}
-
-/// A box of half extents `h` centred at the origin.
-pub fn box_mesh(h: &V3) -> Mesh {
-    let mut m = Mesh::default();
-    for axis in 0..3 {
-        for s in [-1.0, 1.0] {
-            let (u, w) = ((axis + 1) % 3, (axis + 2) % 3);
-            let mut out = V3::zeros();
-            out[axis] = s;
-            let pts: Vec<V3> = [(-1.0, -1.0), (1.0, -1.0), (1.0, 1.0), (-1.0, 1.0)]
-                .iter()
-                .map(|&(a, b)| {
-                    let mut p = V3::zeros();
-                    p[axis] = s * h[axis];
-                    p[u] = a * h[u];
-                    p[w] = b * h[w];
-                    p
-                })
-                .collect();
-            m.face(&pts, &out);
-        }
-    }
-    m
-}
-
-/// A cylinder of radius `r` along local z from `-half` to `+half` (`sides` facets).
-pub fn cylinder_mesh(r: Real, half: Real, sides: usize) -> Mesh {
-    let mut m = Mesh::default();
-    let ring = |z: Real| -> Vec<V3> {
-        (0..sides)
-            .map(|k| {
-                let a = std::f64::consts::TAU * k as Real / sides as Real;
-                V3::new(r * a.cos(), r * a.sin(), z)
-            })
-            .collect()
-    };
-    let (lo, hi) = (ring(-half), ring(half));
-    for k in 0..sides {
-        let j = (k + 1) % sides;
-        let mid = (lo[k] + lo[j]) / 2.0;
-        m.face(&[lo[k], lo[j], hi[j], hi[k]], &V3::new(mid.x, mid.y, 0.0));
-    }
-    m.face(&hi, &V3::z());
-    m.face(&lo, &-V3::z());
-    m
-}
-
-/// A sphere of radius `r` (latitude-longitude facets).
-pub fn sphere_mesh(r: Real, n: usize) -> Mesh {
-    let mut m = Mesh::default();
-    let p = |i: usize, j: usize| {
-        let th = std::f64::consts::PI * i as Real / n as Real;
-        let ph = std::f64::consts::TAU * j as Real / (2 * n) as Real;
-        V3::new(th.sin() * ph.cos(), th.sin() * ph.sin(), th.cos()) * r
-    };
-    for i in 0..n {
-        for j in 0..2 * n {
-            let q = [p(i, j), p(i + 1, j), p(i + 1, j + 1), p(i, j + 1)];
-            let out = (q[0] + q[2]) / 2.0;
-            if i == 0 {
-                m.face(&[q[0], q[1], q[2]], &out);
-            } else if i + 1 == n {
-                m.face(&[q[0], q[1], q[3]], &out);
-            } else {
-                m.face(&q, &out);
-            }
-        }
-    }
-    m
-}
-
-/// A hollow-cylinder sector in its own frame (T axes: x radial, y axial, z tangential,
-/// origin at the COG), `pieces` facets along the arcs.
-pub fn sector_mesh(s: &Sector, pieces: usize) -> Mesh {
-    let mut m = Mesh::default();
-    let th: Vec<Real> = s.piece_angles(pieces.max(1)).collect();
-    let hw = s.w / 2.0;
-    let axis = V3::new(-s.x_c(), 0.0, 0.0); // the tunnel axis in T
-    for a in th.windows(2) {
-        let (t0, t1) = (a[0], a[1]);
-        let radial = s.point(1.0, (t0 + t1) / 2.0, 0.0) - axis;
-        for (r, out) in [(s.r2, radial), (s.r1, -radial)] {
-            m.face(
-                &[
-                    s.point(r, t0, -hw),
-                    s.point(r, t1, -hw),
-                    s.point(r, t1, hw),
-                    s.point(r, t0, hw),
-                ],
-                &out,
-            );
-        }
-        for y in [-hw, hw] {
-            m.face(
-                &[
-                    s.point(s.r1, t0, y),
-                    s.point(s.r2, t0, y),
-                    s.point(s.r2, t1, y),
-                    s.point(s.r1, t1, y),
-                ],
-                &V3::new(0.0, y, 0.0),
-            );
-        }
-    }
-    for (t, sign) in [(th[0], -1.0), (th[th.len() - 1], 1.0)] {
-        let tangent = V3::new(-t.sin(), 0.0, t.cos()) * sign;
-        m.face(
-            &[
-                s.point(s.r1, t, -hw),
-                s.point(s.r2, t, -hw),
-                s.point(s.r2, t, hw),
-                s.point(s.r1, t, hw),
-            ],
-            &tangent,
-        );
-    }
-    m
-}
-
-/// One URDF `<collision>` shape as a mesh in its link's frame.
-pub struct LinkShape {
-    /// URDF link index (= frame index of the model).
-    pub link: usize,
-    pub name: String,
-    pub mesh: Mesh,
-}
-
-fn urdf_shapes(robot: &urdf_rs::Robot) -> Vec<LinkShape> {
-    let mut out = Vec::new();
-    for (l, link) in robot.links.iter().enumerate() {
-        for c in &link.collision {
-            use urdf_rs::Geometry::*;
-            let mesh = match &c.geometry {
-                Box { size } => box_mesh(&(V3::new(size.0[0], size.0[1], size.0[2]) * 0.5)),
-                Cylinder { radius, length } => cylinder_mesh(*radius, length / 2.0, 24),
-                Capsule { radius, length } => {
-                    // drawn as its cylinder with the caps' length
-                    cylinder_mesh(*radius, length / 2.0 + radius, 24)
-                }
-                Sphere { radius } => sphere_mesh(*radius, 8),
-                Mesh { .. } => continue,
-            };
-            let o = &c.origin;
-            let x = Iso::from_parts(
-                Translation3::new(o.xyz.0[0], o.xyz.0[1], o.xyz.0[2]),
-                UnitQuaternion::from_euler_angles(o.rpy.0[0], o.rpy.0[1], o.rpy.0[2]),
-            );
-            out.push(LinkShape {
-                link: l,
-                name: link.name.clone(),
-                mesh: mesh.transformed(&x),
-            });
-        }
-    }
-    out
 }
 
 /// One thrust cylinder as drawn: its barrel from `base_W` to the stroke-0 tip position and,
@@ -513,66 +169,6 @@ impl Snapshot {
 pub struct Replay {
     pub scene: Scene,
     pub trace: Trace,
-    cols: Cols,
-}
-
-/// Column indices used per sample.
-struct Cols {
-    t: usize,
-    q: [usize; 7],
-    seg: [usize; 6],
-    est: [usize; 6],
-    sensor: [usize; 6],
-    /// ring, tip0.. : fx fy fz px py pz
-    sources: Vec<(String, [usize; 6])>,
-    strokes: Vec<usize>,
-    face_angle: usize,
-    face_gap: usize,
-}
-
-/// Writes the scenario copy `dir/scenario.toml` that replays read: the resolved scenario
-/// (overrides, seed and contact mode applied) with its `urdf` made relative to `dir`
-/// (absolute when no relative path exists), so `erector run dir/scenario.toml` runs it again.
-pub fn write_scenario_copy(
-    sc: &crate::scenario::Scenario,
-    urdf: &Path,
-    dir: &Path,
-) -> anyhow::Result<()> {
-    let mut copy = sc.clone();
-    copy.urdf = relative_to(urdf, dir)
-        .or_else(|| std::fs::canonicalize(urdf).ok())
-        .unwrap_or_else(|| urdf.to_path_buf())
-        .to_string_lossy()
-        .into_owned();
-    let text = format!(
-        "# The resolved scenario of this run, written by erector (overrides applied; `urdf`\n# relative to this directory where one exists). scenario_hash of the run: {}.\n{}",
-        crate::scenario::scenario_hash(sc),
-        toml::to_string(&copy)?
-    );
-    let tmp = dir.join("scenario.toml.partial");
-    std::fs::write(&tmp, text)?;
-    std::fs::rename(&tmp, dir.join("scenario.toml"))?;
-    Ok(())
-}
-
-/// `path` relative to directory `base` (both made absolute first).
-fn relative_to(path: &Path, base: &Path) -> Option<PathBuf> {
-    let p = std::fs::canonicalize(path).ok()?;
-    let b = std::fs::canonicalize(base).ok()?;
-    let pc: Vec<_> = p.components().collect();
-    let bc: Vec<_> = b.components().collect();
-    let common = pc.iter().zip(&bc).take_while(|(a, b)| a == b).count();
-    if common <= 1 {
-        return None; // only the root in common: absolute is clearer
-    }
-    let mut out = PathBuf::new();
-    for _ in common..bc.len() {
-        out.push("..");
-    }
-    for c in &pc[common..] {
-        out.push(c);
-    }
-    Some(out)
 }
 
 impl Replay {
@@ -588,91 +184,79 @@ impl Replay {
         }
         let sc = crate::scenario::load_scenario(&sc_path, &[]).map_err(|e| input(e.to_string()))?;
         let urdf = crate::sim::setup::resolve_urdf(&sc, &sc_path);
-        let robot = crate::model::read_urdf(&urdf).map_err(|e| input(e.to_string()))?;
-        let built = crate::sim::build(&sc, &urdf).map_err(|e| input(e.to_string()))?;
-        let trace = Trace::read(&dir.join("trace.csv"))?;
-        let n_tips = trace.n_tips();
-        if n_tips != built.env.acting.len() {
+        let model = RobotModel::from_file(&urdf).map_err(|e| input(e.to_string()))?;
+        let segment_frame = model
+            .frame_id(&sc.robot.segment_link)
+            .map_err(|e| input(format!("{}: robot.segment_link: {e}", sc_path.display())))?;
+        // the segment's start pose from the model's forward kinematics at the start state
+        let mut q = vec![sc.robot.q0_rad];
+        q.extend_from_slice(&sc.robot.q_start);
+        if q.len() != model.nq() {
             return Err(input(format!(
-                "{}: {} tips traced, but {} gives {} acting cylinders: the trace is not this scenario's",
-                trace.path.display(),
-                n_tips,
+                "{}: robot.q_start has {} values for the {} joints after q0 of {}",
                 sc_path.display(),
-                built.env.acting.len()
+                sc.robot.q_start.len(),
+                model.nq().saturating_sub(1),
+                urdf.display()
             )));
         }
-        let env = &built.env;
-        let cylinders = env
-            .tips
+        let mut data = DynData::new(&model);
+        kinematics::forward_kinematics(&model, &mut data, &q);
+        let X_WT0 = iso(&kinematics::frame_pose(&model, &data, segment_frame));
+        let layout = Layout::new(&sc, &X_WT0);
+        let trace = Trace::read(&dir.join("trace.csv"))?;
+        let n_tips = trace.n_tips();
+        if n_tips != layout.acting().count() || trace.schema.joints.len() != model.nq() {
+            return Err(input(format!(
+                "{}: {} tips and {} joints traced, but {} gives {} acting cylinders and {} joints: the trace is not this scenario's",
+                trace.path.display(),
+                n_tips,
+                trace.schema.joints.len(),
+                sc_path.display(),
+                layout.acting().count(),
+                model.nq()
+            )));
+        }
+        if trace.is_empty() {
+            return Err(input(format!("{}: no samples", trace.path.display())));
+        }
+        let mut a = 0;
+        let cylinders = layout
+            .cylinders
             .iter()
-            .enumerate()
-            .map(|(k, t)| CylinderView {
-                index: t.cylinder.index,
-                p0_W: t.cylinder.p0_W,
-                acting: env.acting.iter().position(|&a| a == k),
+            .map(|c| CylinderView {
+                index: c.index,
+                p0_W: c.p0_W,
+                acting: c.acts.then(|| {
+                    a += 1;
+                    a - 1
+                }),
             })
             .collect();
         let scene = Scene {
             label: label.into(),
             dir: dir.into(),
-            link_names: built
-                .nominal
+            link_names: model
                 .description
                 .links
                 .iter()
                 .map(|l| l.name.clone())
                 .collect(),
-            link_shapes: urdf_shapes(&robot),
-            segment_frame: built.segment_frame,
-            sector: env.sector,
-            pieces: env.pieces,
-            X_WT0: env.segment_pose(&built.plant),
-            ring: env.ring.clone(),
+            link_shapes: mesh::link_shapes(&model.description),
+            segment_frame,
+            sector: layout.sector,
+            pieces: layout.pieces,
+            X_WT0,
+            ring: layout.ring.clone(),
             cylinders,
             tip_radius_m: sc.cylinders.tip_radius_m,
             stroke_m: sc.cylinders.stroke_m,
-            model: built.nominal.clone(),
+            model,
             scenario_hash: summary_field(dir, "scenario_hash")
                 .unwrap_or_else(|| crate::scenario::scenario_hash(&sc)),
             scenario: sc,
         };
-        let six = |p: &str, names: [&str; 6]| -> anyhow::Result<[usize; 6]> {
-            let mut o = [0; 6];
-            for (k, n) in names.iter().enumerate() {
-                o[k] = trace.col(&format!("{p}{n}"))?;
-            }
-            Ok(o)
-        };
-        let pose = ["x_m", "y_m", "z_m", "rotx_rad", "roty_rad", "rotz_rad"];
-        let force = ["fx_n", "fy_n", "fz_n", "px_m", "py_m", "pz_m"];
-        let mut q = [0; 7];
-        for (k, slot) in q.iter_mut().enumerate() {
-            *slot = trace.col_prefix(&format!("q{k}_"))?;
-        }
-        let mut sources = vec![("ring".to_string(), six("ring_", force)?)];
-        let mut strokes = Vec::new();
-        for k in 0..n_tips {
-            sources.push((format!("tip{k}"), six(&format!("tip{k}_"), force)?));
-            strokes.push(trace.col(&format!("cyl{k}_stroke_m"))?);
-        }
-        let cols = Cols {
-            t: trace.col("t_s")?,
-            q,
-            seg: six("seg_", pose)?,
-            est: six("est_", pose)?,
-            sensor: six(
-                "sensor_C_",
-                ["fx_n", "fy_n", "fz_n", "tx_nm", "ty_nm", "tz_nm"],
-            )?,
-            sources,
-            strokes,
-            face_angle: trace.col("face_angle_rad")?,
-            face_gap: trace.col("face_gap_m")?,
-        };
-        if trace.is_empty() {
-            return Err(input(format!("{}: no samples", trace.path.display())));
-        }
-        Ok(Replay { scene, trace, cols })
+        Ok(Replay { scene, trace })
     }
 
     /// A fresh scratch for [`Self::snapshot`].
@@ -683,7 +267,7 @@ impl Replay {
     /// The scene at trace row `i`.
     pub fn snapshot(&self, i: usize, data: &mut DynData) -> Snapshot {
         let r = &self.trace.rows[i];
-        let c = &self.cols;
+        let c = &self.trace.cols;
         let s = &self.scene;
         let q: Vec<Real> = c.q.iter().map(|&k| r[k]).collect();
         let links_W = if q.iter().all(|v| v.is_finite()) {
@@ -722,7 +306,7 @@ impl Replay {
             .cylinders
             .iter()
             .map(|cyl| match cyl.acting {
-                Some(a) => cyl.p0_W + V3::y() * r[c.strokes[a]],
+                Some(a) => cyl.p0_W + V3::y() * r[c.cylinders[a][0]],
                 None => cyl.p0_W,
             })
             .collect();
@@ -733,23 +317,21 @@ impl Replay {
             .filter(|(cyl, _)| cyl.acting.is_some())
             .map(|(_, p)| *p)
             .collect();
-        let (p_WC, R_WC) =
-            crate::control::constraint_frame(&acting_tips, &segment_W.translation.vector);
-        let contacts = c
-            .sources
-            .iter()
+        let (p_WC, R_WC) = constraint_frame(&acting_tips, &segment_W.translation.vector);
+        let contacts = (self.trace.schema.source_names().into_iter())
+            .zip(&c.sources)
             .map(|(n, k)| {
                 (
-                    n.clone(),
+                    n,
                     V3::new(r[k[3]], r[k[4]], r[k[5]]),
                     V3::new(r[k[0]], r[k[1]], r[k[2]]),
                 )
             })
             .collect();
-        let w: [Real; 6] = std::array::from_fn(|k| r[c.sensor[k]]);
+        let w: [Real; 6] = std::array::from_fn(|k| r[c.sensor_C[k]]);
         Snapshot {
             t_s: r[c.t],
-            mode: self.trace.modes[i].clone(),
+            mode: self.trace.modes[i].as_str().to_string(),
             links_W,
             segment_W,
             estimate_W,
@@ -760,8 +342,8 @@ impl Replay {
             sensor_force_W: R_WC * V3::new(w[0], w[1], w[2]),
             sensor_torque_W: R_WC * V3::new(w[3], w[4], w[5]),
             sensor_C: w,
-            face_angle_rad: r[c.face_angle],
-            face_gap_m: r[c.face_gap],
+            face_angle_rad: r[c.face_angle()],
+            face_gap_m: r[c.face_gap()],
         }
     }
 
@@ -821,8 +403,8 @@ impl Replay {
     pub fn phase_rows(&self) -> Vec<(&'static str, usize)> {
         let modes = &self.trace.modes;
         let n = self.trace.len();
-        let first = |m: &str| modes.iter().position(|x| x == m);
-        let (tips, ring) = (first("tips"), first("ring"));
+        let first = |m: Mode| modes.iter().position(|x| *x == m);
+        let (tips, ring) = (first(Mode::Tips), first(Mode::Ring));
         let contact = tips.into_iter().chain(ring).min();
         let mut out = Vec::new();
         if contact.is_none_or(|c| c > 0) {
@@ -832,9 +414,9 @@ impl Replay {
             out.push(("tips", (t + ring.unwrap_or(n)) / 2));
         }
         if let Some(r) = ring {
-            let fa = self.cols.face_angle;
+            let fa = self.trace.cols.face_angle();
             let aligned = (r..n)
-                .find(|&i| self.trace.rows[i][fa] < 0.005)
+                .find(|&i| self.trace.rows[i][fa] < criteria::FACE_ANGLE_MAX_RAD)
                 .unwrap_or(n);
             out.push(("ring", (r + aligned) / 2));
         }

@@ -192,7 +192,7 @@ fn log_run(rec: &RecordingStream, r: &Replay, every: usize) -> anyhow::Result<()
     }
     // the mode as a text log, at each change
     let mut last = "";
-    for (i, m) in r.trace.modes.iter().enumerate() {
+    for (i, m) in r.trace.modes.iter().map(|m| m.as_str()).enumerate() {
         if m != last {
             rec.set_duration_secs(TIMELINE, times[i]);
             rec.log(

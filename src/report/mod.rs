@@ -1,8 +1,19 @@
-//! Run metrics (DESIGN.md §8), accumulated sample by sample (nothing buffered), and the
-//! summary written to `summary.json`.
+//! Run metrics (DESIGN.md §8), accumulated sample by sample (nothing buffered), the pass
+//! criteria, and the summary written to `summary.json`.
 pub mod plot;
 
 use crate::Real;
+
+/// The paper's precision (§4), the pass criteria of every run.
+pub mod criteria {
+    use crate::Real;
+    /// Final face angle between the segment's leading face and the ring face (rad).
+    pub const FACE_ANGLE_MAX_RAD: Real = 0.005;
+    /// Final face gap: largest distance of the leading face's corners from the ring face (m).
+    pub const FACE_GAP_MAX_M: Real = 0.01;
+    /// The criteria in words, for messages.
+    pub const TEXT: &str = "face angle < 0.005 rad, face gap < 0.01 m";
+}
 use serde::{Deserialize, Serialize};
 
 /// `summary.json`: DESIGN.md §8 keys, units in the names, plus a few more.
@@ -138,7 +149,7 @@ impl Metrics {
             if s.t >= tr + 0.1 {
                 self.tx_peak_late = Some(self.tx_peak_late.map_or(a, |p: Real| p.max(a)));
             }
-            if self.t_aligned.is_none() && s.face_angle < 0.005 {
+            if self.t_aligned.is_none() && s.face_angle < criteria::FACE_ANGLE_MAX_RAD {
                 self.t_aligned = Some(s.t);
             }
             if s.t >= tr + 0.1 && self.t_aligned.is_none() {
@@ -182,5 +193,66 @@ impl Metrics {
 
 /// Pass criteria of DESIGN.md §8 (paper §4's precision).
 pub fn passes(stable: bool, face_angle: Real, face_gap: Real) -> bool {
-    stable && face_angle < 0.005 && face_gap < 0.01
+    stable && face_angle < criteria::FACE_ANGLE_MAX_RAD && face_gap < criteria::FACE_GAP_MAX_M
+}
+
+/// What a run knows about itself when it ends (besides its metrics).
+pub struct RunInfo {
+    pub scenario: String,
+    pub scenario_hash: String,
+    pub seed: u64,
+    pub contact: String,
+    pub t_end_s: Real,
+    pub steps: usize,
+    pub wall_s: Real,
+    /// Why the run stopped early (divergence or interruption), if it did.
+    pub stop_reason: Option<String>,
+    pub stable: bool,
+    pub complete: bool,
+}
+
+/// The true final state the summary judges.
+pub struct FinalState {
+    pub face_angle_rad: Real,
+    pub face_gap_m: Real,
+    pub inplane_error_m: Real,
+    pub inplane_error_estimate_m: Real,
+}
+
+impl Summary {
+    /// The summary of a run from its info, its metrics and its final state.
+    pub fn build(info: RunInfo, m: &Metrics, fin: &FinalState) -> Summary {
+        Summary {
+            scenario: info.scenario,
+            scenario_hash: info.scenario_hash,
+            seed: info.seed,
+            contact: info.contact,
+            t_cylinder_contact_s: m.t_cyl,
+            t_ring_contact_s: m.t_ring,
+            force_y_mean_n: m.force_y_mean(),
+            force_y_std_n: m.force_y_std(),
+            force_y_final_n: m.force_y_final(),
+            torque_x_peak_nm: m.torque_x_peak(),
+            face_angle_final_rad: fin.face_angle_rad,
+            face_gap_final_m: fin.face_gap_m,
+            inplane_error_final_m: fin.inplane_error_m,
+            stable: info.stable,
+            pass: passes(info.stable, fin.face_angle_rad, fin.face_gap_m) && info.complete,
+            steps: info.steps,
+            wall_s: info.wall_s,
+            stop_reason: info.stop_reason,
+            t_end_s: info.t_end_s,
+            selection_max_jump: m.s_jump,
+            torque_x_peak_after_impact_nm: m.torque_x_peak_late(),
+            torque_x_align_mean_nm: m.torque_x_align_mean(),
+            t_aligned_s: m.t_aligned,
+            cond_max: m.cond_max,
+            damped_samples: m.damped,
+            saturated_samples: m.saturated,
+            ft_held_samples: m.ft_held,
+            inplane_error_estimate_final_m: fin.inplane_error_estimate_m,
+            complete: info.complete,
+            t_ft_fallback_s: m.t_fallback,
+        }
+    }
 }

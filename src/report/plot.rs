@@ -120,40 +120,42 @@ pub fn figure(stem: &Path, title: &str, panels: &[Panel]) -> anyhow::Result<()> 
     Ok(())
 }
 
-/// Columns of a CSV trace by name, decimated to about `max_points` rows.
+/// Columns of a trace by name, decimated to about `max_points` rows (every N-th row),
+/// streamed through the trace reader (which validates every row).
 pub fn read_columns(
     path: &Path,
     names: &[&str],
     max_points: usize,
 ) -> anyhow::Result<HashMap<String, Vec<f64>>> {
-    let text =
-        std::fs::read_to_string(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let rows = {
+        use std::io::BufRead;
+        let f =
+            std::fs::File::open(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
+        std::io::BufReader::new(f).lines().count().saturating_sub(1)
+    };
+    let mut r = crate::trace::reader::TraceReader::open(path)?;
     let idx: Vec<(String, usize)> = names
         .iter()
         .map(|n| {
-            header
+            r.header
                 .iter()
                 .position(|h| h == n)
                 .map(|i| (n.to_string(), i))
                 .ok_or_else(|| anyhow::anyhow!("{}: no column {n}", path.display()))
         })
         .collect::<anyhow::Result<_>>()?;
-    let rows = text.lines().count().saturating_sub(1);
     let every = (rows / max_points.max(1)).max(1);
     let mut out: HashMap<String, Vec<f64>> =
         idx.iter().map(|(n, _)| (n.clone(), Vec::new())).collect();
-    for (k, l) in lines.enumerate() {
-        if k % every != 0 {
-            continue;
+    let mut row = Vec::new();
+    let mut k = 0;
+    while r.next_row(&mut row)?.is_some() {
+        if k % every == 0 {
+            for (n, i) in &idx {
+                out.get_mut(n).unwrap().push(row[*i]);
+            }
         }
-        let f: Vec<&str> = l.split(',').collect();
-        for (n, i) in &idx {
-            out.get_mut(n)
-                .unwrap()
-                .push(f.get(*i).and_then(|s| s.parse().ok()).unwrap_or(f64::NAN));
-        }
+        k += 1;
     }
     Ok(out)
 }

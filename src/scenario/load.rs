@@ -1,6 +1,6 @@
 //! Loading scenarios: TOML with `deny_unknown_fields`, `--set key.path=value` overrides
 //! (the path must exist in the scenario with its defaults filled in), validation.
-use super::Scenario;
+use super::{validate, ContactMode, Scenario};
 use std::path::{Path, PathBuf};
 
 /// A bad scenario: one line naming the file and the key.
@@ -11,7 +11,13 @@ pub struct ScenarioError {
     pub message: String,
 }
 
-fn err(file: &Path, message: impl Into<String>) -> ScenarioError {
+impl From<ScenarioError> for crate::error::Error {
+    fn from(e: ScenarioError) -> Self {
+        crate::error::Error::Input(e.to_string())
+    }
+}
+
+pub(super) fn err(file: &Path, message: impl Into<String>) -> ScenarioError {
     ScenarioError {
         file: file.into(),
         message: message.into(),
@@ -110,6 +116,24 @@ pub fn parse_scenario(text: &str, file: &Path) -> Result<Scenario, ScenarioError
     Ok(sc)
 }
 
+/// The one way to get a resolved scenario: the file, its `key.path=value` overrides, then the
+/// command line's seed and contact mode (applied as overrides, so they are validated alike).
+pub fn load(
+    path: &Path,
+    sets: &[String],
+    seed: Option<u64>,
+    contact: Option<ContactMode>,
+) -> crate::error::Result<Scenario> {
+    let mut sets = sets.to_vec();
+    if let Some(s) = seed {
+        sets.push(format!("seed={s}"));
+    }
+    if let Some(c) = contact {
+        sets.push(format!("contact=\"{}\"", c.as_str()));
+    }
+    Ok(load_scenario(path, &sets)?)
+}
+
 /// Reads a scenario file and applies `key.path=value` overrides.
 pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioError> {
     let text = std::fs::read_to_string(path)
@@ -126,7 +150,7 @@ pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioE
 
 /// Applies overrides to a scenario.
 pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenario, ScenarioError> {
-    let mut table = toml::Table::try_from(sc).map_err(|e| err(file, e.to_string()))?;
+    let mut table = full_table(sc).map_err(|e| err(file, e))?;
     for s in sets {
         let (key, value) = s
             .split_once('=')
@@ -199,6 +223,17 @@ pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenari
     Ok(out)
 }
 
+/// The scenario as a TOML table with every section, also those left out of the written
+/// scenario while at their defaults (so that `--set` finds their keys).
+fn full_table(sc: &Scenario) -> Result<toml::Table, String> {
+    let mut table = toml::Table::try_from(sc).map_err(|e| e.to_string())?;
+    if !table.contains_key("stroke") {
+        let v = toml::Value::try_from(&sc.stroke).map_err(|e| e.to_string())?;
+        table.insert("stroke".into(), v);
+    }
+    Ok(table)
+}
+
 /// Keys whose default is "absent" (optional values), settable although not serialized.
 fn option_key(key: &str) -> bool {
     matches!(key, "cylinders.radius_m" | "cylinders.spacing_deg")
@@ -212,226 +247,6 @@ fn parse_value(s: &str) -> toml::Value {
         Ok(mut t) => t.remove("v").unwrap(),
         Err(_) => toml::Value::String(s.to_string()),
     }
-}
-
-/// Checks values that must be positive, ordered or finite.
-pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
-    let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
-    let positive: [(&str, f64); 16] = [
-        ("sim.dt_s", sc.sim.dt_s),
-        ("sim.t_end_s", sc.sim.t_end_s),
-        ("sim.max_joint_speed", sc.sim.max_joint_speed),
-        (
-            "sim.contact_natural_frequency_hz",
-            sc.sim.contact_natural_frequency_hz,
-        ),
-        ("segment.r1_m", sc.segment.r1_m),
-        ("segment.w_m", sc.segment.w_m),
-        ("segment.mass_kg", sc.segment.mass_kg),
-        ("ring.width_m", sc.ring.width_m),
-        ("cylinders.tip_radius_m", sc.cylinders.tip_radius_m),
-        ("cylinders.tip_mass_kg", sc.cylinders.tip_mass_kg),
-        ("cylinders.force_limit_n", sc.cylinders.force_limit_n),
-        ("cylinders.stiffness_n_m", sc.cylinders.stiffness_n_m),
-        ("cylinders.stroke_m", sc.cylinders.stroke_m),
-        ("controller.rate_hz", sc.controller.rate_hz),
-        ("analytic.ring.ke_n_m", sc.analytic.ring.ke_n_m),
-        ("analytic.tips.ke_n_m", sc.analytic.tips.ke_n_m),
-    ];
-    for (k, v) in positive {
-        if !(v.is_finite() && v > 0.0) {
-            return e(k, v, "finite and > 0");
-        }
-    }
-    // physical ranges: beyond them the geometry degenerates in floating point (found by
-    // tests/fuzz_inputs.rs: w_m = 1e308 made an empty convex hull)
-    let bounded: [(&str, f64, f64); 12] = [
-        ("segment.r1_m", sc.segment.r1_m, 100.0),
-        ("segment.r2_m", sc.segment.r2_m, 100.0),
-        ("segment.w_m", sc.segment.w_m, 100.0),
-        ("segment.mass_kg", sc.segment.mass_kg, 1e6),
-        ("ring.width_m", sc.ring.width_m, 100.0),
-        ("ring.joint_gap_m", sc.ring.joint_gap_m, 1.0),
-        ("cylinders.tip_radius_m", sc.cylinders.tip_radius_m, 1.0),
-        ("cylinders.tip_mass_kg", sc.cylinders.tip_mass_kg, 1e5),
-        ("cylinders.start_gap_m", sc.cylinders.start_gap_m, 100.0),
-        ("cylinders.stroke_m", sc.cylinders.stroke_m, 100.0),
-        ("sim.t_end_s", sc.sim.t_end_s, 1e6),
-        ("sim.dt_s", sc.sim.dt_s, 1.0),
-    ];
-    for (k, v, hi) in bounded {
-        if !(v.abs() <= hi) {
-            return e(k, v, &format!("within ±{hi}"));
-        }
-    }
-    if sc.segment.pieces > 1000 {
-        return Err(err(
-            file,
-            format!("segment.pieces = {}: must be <= 1000", sc.segment.pieces),
-        ));
-    }
-    if !(sc.segment.r2_m.is_finite() && sc.segment.r2_m > sc.segment.r1_m) {
-        return e(
-            "segment.r2_m",
-            sc.segment.r2_m,
-            &format!("> segment.r1_m ({})", sc.segment.r1_m),
-        );
-    }
-    if !(sc.segment.phi_deg > 0.0 && sc.segment.phi_deg < 360.0) {
-        return e("segment.phi_deg", sc.segment.phi_deg, "in (0, 360)");
-    }
-    if sc.segment.pieces == 0 {
-        return Err(err(file, "segment.pieces = 0: must be >= 1"));
-    }
-    let c = &sc.controller;
-    if !(c.dob_hz.is_finite() && c.dob_hz >= 0.0 && c.dob_hz <= c.rate_hz / 20.0) {
-        return e(
-            "controller.dob_hz",
-            c.dob_hz,
-            &format!(
-                "in [0, controller.rate_hz / 20 = {}] (an observer must be slower than the loop)",
-                c.rate_hz / 20.0
-            ),
-        );
-    }
-    validate_gains(sc, file)?;
-    validate_sensing_and_faults(sc, file)?;
-    let ratio = 1.0 / (sc.controller.rate_hz * sc.sim.dt_s);
-    if ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6 {
-        return Err(err(
-            file,
-            format!(
-                "controller.rate_hz = {}: the controller period must be a whole multiple of sim.dt_s = {}",
-                sc.controller.rate_hz, sc.sim.dt_s
-            ),
-        ));
-    }
-    Ok(())
-}
-
-/// The second-order loops `ẍ = -d ẋ - p x` of the laws, closed once per controller period
-/// `T` by the semi-implicit step: stable iff `p > 0` (`p >= 0` for an impedance, which may
-/// be a pure damper), `0 < d T < 2` and `p T² + 2 d T < 4` (Jury's test on the step's
-/// matrix; trace `2 - pT² - dT`, determinant `1 - dT`). Impedances are checked per unit
-/// mass (`d/M`, `p/M`).
-fn validate_gains(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
-    let c = &sc.controller;
-    let t = 1.0 / c.rate_hz;
-    let (g, f, i) = (&c.position, &c.force, &c.impedance);
-    let loops: [(&str, f64, f64, f64, bool); 5] = [
-        ("position.p_l/d_l", g.p_l, g.d_l, 1.0, false),
-        ("position.p_o/d_o", g.p_o, g.d_o, 1.0, false),
-        ("force.p_fp/d_f", f.p_fp, f.d_f, 1.0, false),
-        ("impedance.p_li/d_li/m_li", i.p_li, i.d_li, i.m_li, true),
-        ("impedance.p_oi/d_oi/m_oi", i.p_oi, i.d_oi, i.m_oi, true),
-    ];
-    for (k, p, d, m, may_be_zero) in loops {
-        if !(p.is_finite() && d.is_finite() && m.is_finite()) || m <= 0.0 {
-            return Err(err(
-                file,
-                format!("controller.{k} = {p}/{d}/{m}: gains must be finite, masses > 0"),
-            ));
-        }
-        let (p, d) = (p / m, d / m);
-        let ok = (if may_be_zero { p >= 0.0 } else { p > 0.0 })
-            && d * t > 0.0
-            && d * t < 2.0
-            && p * t * t + 2.0 * d * t < 4.0;
-        if !ok {
-            return Err(err(
-                file,
-                format!(
-                    "controller.{k}: p = {p}, d = {d} (per unit mass) make the loop unstable at T = {t} s: needs p {} 0, 0 < d·T < 2 and p·T² + 2·d·T < 4",
-                    if may_be_zero { ">=" } else { ">" }
-                ),
-            ));
-        }
-    }
-    // the force law's outer PI (eq. 23) acts through the unknown contact stiffness: only
-    // its sign can be checked
-    for (k, v) in [("force.p_f", f.p_f), ("force.p_i", f.p_i)] {
-        if !(v.is_finite() && v >= 0.0) {
-            return Err(err(file, format!("controller.{k} = {v}: must be >= 0")));
-        }
-    }
-    Ok(())
-}
-
-fn validate_sensing_and_faults(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
-    let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
-    let (s, en, c, f) = (&sc.sensor, &sc.encoder, &sc.controller, &sc.faults);
-    let nonneg: [(&str, f64); 14] = [
-        ("sensor.noise_force_n", s.noise_force_n),
-        ("sensor.noise_torque_nm", s.noise_torque_nm),
-        ("sensor.lowpass_hz", s.lowpass_hz),
-        ("sensor.range_force_n", s.range_force_n),
-        ("sensor.range_torque_nm", s.range_torque_nm),
-        ("encoder.quantization", en.quantization),
-        ("encoder.noise_q", en.noise_q),
-        ("encoder.noise_qd", en.noise_qd),
-        ("controller.ft_fallback_ramp_s", c.ft_fallback_ramp_s),
-        ("faults.ft_dropout.start_s", f.ft_dropout.start_s),
-        ("faults.ft_bias_step.t_s", f.ft_bias_step.t_s),
-        ("faults.tip_retreat.t_s", f.tip_retreat.t_s),
-        ("faults.tip_stuck.t_s", f.tip_stuck.t_s),
-        ("faults.encoder_glitch.start_s", f.encoder_glitch.start_s),
-    ];
-    for (k, v) in nonneg {
-        if !(v.is_finite() && v >= 0.0) {
-            return e(k, v, "finite and >= 0");
-        }
-    }
-    let positive: [(&str, f64); 6] = [
-        ("controller.ft_timeout_s", c.ft_timeout_s),
-        ("controller.contact_loss_s", c.contact_loss_s),
-        ("controller.release_ramp_s", c.release_ramp_s),
-        ("faults.ft_dropout.duration_s", f.ft_dropout.duration_s),
-        ("faults.tip_retreat.speed_m_s", f.tip_retreat.speed_m_s),
-        (
-            "faults.encoder_glitch.duration_s",
-            f.encoder_glitch.duration_s,
-        ),
-    ];
-    for (k, v) in positive {
-        if !(v.is_finite() && v > 0.0) {
-            return e(k, v, "finite and > 0");
-        }
-    }
-    if !(0.0..=1.0).contains(&s.dropout_probability) {
-        return e(
-            "sensor.dropout_probability",
-            s.dropout_probability,
-            "in [0, 1]",
-        );
-    }
-    let finite3 = [
-        ("sensor.bias_force_n", s.bias_force_n),
-        ("sensor.bias_torque_nm", s.bias_torque_nm),
-        ("faults.ft_bias_step.force_n", f.ft_bias_step.force_n),
-        ("faults.ft_bias_step.torque_nm", f.ft_bias_step.torque_nm),
-    ];
-    for (k, v) in finite3 {
-        if let Some(x) = v.iter().find(|x| !x.is_finite()) {
-            return e(k, *x, "finite");
-        }
-    }
-    if !f.encoder_glitch.offset.is_finite() {
-        return e(
-            "faults.encoder_glitch.offset",
-            f.encoder_glitch.offset,
-            "finite",
-        );
-    }
-    if !(1..=6).contains(&f.encoder_glitch.joint) {
-        return Err(err(
-            file,
-            format!(
-                "faults.encoder_glitch.joint = {}: must be 1..6 (q0 is locked, its encoder unused)",
-                f.encoder_glitch.joint
-            ),
-        ));
-    }
-    Ok(())
 }
 
 /// FNV-1a 64 of a text (stable across platforms and versions).

@@ -3,11 +3,19 @@
 //!
 //! Units are in the key names (`_m`, `_s`, `_n`, `_rad`, `_deg`, `_hz`, ...). Frames as
 //! DESIGN.md §2: W tunnel frame, C constraint frame (x radial, y thrust, z = x × y).
+mod controller;
+mod faults;
 mod load;
+mod sensing;
+mod validate;
 
+pub use controller::*;
+pub use faults::*;
 pub use load::{
-    apply_sets, fnv64, load_scenario, parse_scenario, scenario_hash, validate, ScenarioError,
+    apply_sets, fnv64, load, load_scenario, parse_scenario, scenario_hash, ScenarioError,
 };
+pub use sensing::*;
+pub use validate::validate;
 
 use crate::model::perturb::PerturbSpec;
 use crate::Real;
@@ -47,6 +55,9 @@ pub struct Scenario {
     pub sensor: Sensor,
     #[serde(default)]
     pub encoder: Encoder,
+    /// The cylinders' stroke sensors (left out of the written scenario while exact).
+    #[serde(default, skip_serializing_if = "Stroke::is_default")]
+    pub stroke: Stroke,
     #[serde(default)]
     pub controller: Controller,
     /// Injected faults (issue 7); all off by default.
@@ -70,6 +81,16 @@ pub enum ContactMode {
     #[default]
     Engine,
     Analytic,
+}
+
+impl ContactMode {
+    /// The scenario's spelling: `engine` or `analytic`.
+    pub fn as_str(self) -> &'static str {
+        match self {
+            ContactMode::Engine => "engine",
+            ContactMode::Analytic => "analytic",
+        }
+    }
 }
 
 /// Plant stepping.
@@ -332,244 +353,6 @@ pub struct ContactParams {
     pub de_n_s_m: Real,
 }
 
-/// The 6-axis F/T sensor in S.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Sensor {
-    /// White noise standard deviation per axis (N, N m).
-    pub noise_force_n: Real,
-    pub noise_torque_nm: Real,
-    /// Constant bias (N, N m), in S.
-    pub bias_force_n: [Real; 3],
-    pub bias_torque_nm: [Real; 3],
-    /// First-order low-pass cut-off (Hz); 0 = off.
-    pub lowpass_hz: Real,
-    /// Probability per sample that a reading is lost (NaN).
-    pub dropout_probability: Real,
-    /// Measuring range per axis (N, N m): the transducer clips beyond it and flags the
-    /// sample saturated; 0 = unlimited.
-    pub range_force_n: Real,
-    pub range_torque_nm: Real,
-}
-
-impl Default for Sensor {
-    fn default() -> Self {
-        Sensor {
-            noise_force_n: 0.0,
-            noise_torque_nm: 0.0,
-            bias_force_n: [0.0; 3],
-            bias_torque_nm: [0.0; 3],
-            lowpass_hz: 0.0,
-            dropout_probability: 0.0,
-            range_force_n: 0.0,
-            range_torque_nm: 0.0,
-        }
-    }
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct Encoder {
-    /// Quantization step of q (rad or m); 0 = exact.
-    pub quantization: Real,
-    /// White noise on q and q̇ (standard deviations).
-    pub noise_q: Real,
-    pub noise_qd: Real,
-}
-
-/// Which law drives a C axis.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case")]
-pub enum Law {
-    Position,
-    Force,
-    Impedance,
-}
-
-/// The hybrid controller (paper §3); defaults are paper §3.7 and DESIGN.md §7.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Controller {
-    pub rate_hz: Real,
-    /// Law of each C axis: translations x, y, z and rotations rx, ry, rz.
-    pub laws: Laws,
-    /// Desired contact force on the segment along C.y (N) (what the sensor should read).
-    pub f_d_n: Real,
-    pub selection: Selection,
-    pub position: PositionGains,
-    pub force: ForceGains,
-    pub impedance: ImpedanceGains,
-    /// Damped least-squares inverse of J when its condition number exceeds `cond_max`.
-    pub cond_max: Real,
-    pub damping_lambda: Real,
-    /// Integral action on the position-controlled axes (1/s^3 per m); 0 = off (paper).
-    pub position_ki: Real,
-    /// Bandwidth (Hz) of a task-space disturbance observer that learns the residual of the
-    /// feedback linearization (eq. 9 on the mismatched model: measured segment acceleration
-    /// minus the commanded one, low-passed) and subtracts it from the commanded
-    /// acceleration; 0 = off (the paper). Not in the paper: see results/montecarlo/README.md.
-    pub dob_hz: Real,
-    /// F/T supervision: a reading that is lost (NaN), frozen (bit-identical and non-zero,
-    /// which a live sensor never is) or saturated is replaced by the last good one and
-    /// flagged; after `ft_timeout_s` of such readings in a row the controller falls back to
-    /// position control, holding the pose it has then, with S ramped to 0 over
-    /// `ft_fallback_ramp_s` (latched for the rest of the run).
-    pub ft_timeout_s: Real,
-    pub ft_fallback_ramp_s: Real,
-    /// Contact supervision: a raw C.y force inside the dead band of eq. (16),
-    /// (`selection.f_ref2_n`, `selection.f_ref1_n`), for `contact_loss_s`
-    /// in a row while engaged (longer than the tips' bounces on first contact, up to 30 ms
-    /// in the paper run) releases the contact: the pose at that moment is held, the force
-    /// and impedance laws' outputs are frozen and S fades to 0 over `release_ramp_s`, after
-    /// which the selection's filter restarts from 0 (a new contact engages smoothly). When
-    /// the lost contact had lasted 10 × `contact_loss_s`, the laws' outputs are frozen from
-    /// the first lost sample on (no reaction to the vanished force).
-    pub contact_loss_s: Real,
-    pub release_ramp_s: Real,
-    /// Clamp joint efforts to the URDF `<limit effort>` (flagged either way).
-    pub saturate_efforts: bool,
-}
-
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields)]
-pub struct Laws {
-    pub x: Law,
-    pub y: Law,
-    pub z: Law,
-    pub rx: Law,
-    pub ry: Law,
-    pub rz: Law,
-}
-
-/// Eq. (16)-(18): smooth selection triggered by the C.y force.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct Selection {
-    /// Upper threshold (N) and lower threshold (N) of eq. (16).
-    pub f_ref1_n: Real,
-    pub f_ref2_n: Real,
-    /// Steepness (1/N) of eq. (17).
-    pub alpha_per_n: Real,
-    /// First-order low-pass (Hz) on the trigger force (0 = raw sensor force): keeps S from
-    /// following single-sample force transients (the ring impact), not in the paper.
-    pub filter_hz: Real,
-}
-
-impl Default for Selection {
-    fn default() -> Self {
-        Selection {
-            f_ref1_n: 20.0,
-            f_ref2_n: -20.0,
-            alpha_per_n: 0.02,
-            filter_hz: 1.0,
-        }
-    }
-}
-
-/// Eq. (19)-(20).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct PositionGains {
-    pub p_l: Real,
-    pub d_l: Real,
-    pub p_o: Real,
-    pub d_o: Real,
-}
-
-impl Default for PositionGains {
-    fn default() -> Self {
-        PositionGains {
-            p_l: 10.0,
-            d_l: 6.3,
-            p_o: 10.0,
-            d_o: 6.3,
-        }
-    }
-}
-
-/// Eq. (22)-(23).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ForceGains {
-    pub p_fp: Real,
-    pub d_f: Real,
-    pub p_f: Real,
-    pub p_i: Real,
-}
-
-impl Default for ForceGains {
-    fn default() -> Self {
-        ForceGains {
-            p_fp: 10.0,
-            d_f: 6.3,
-            p_f: 5.0e-3,
-            p_i: 5.0e-3,
-        }
-    }
-}
-
-/// Eq. (24): translational (z) and rotational impedance.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ImpedanceGains {
-    pub m_li: Real,
-    pub d_li: Real,
-    pub p_li: Real,
-    pub m_oi: Real,
-    pub d_oi: Real,
-    pub p_oi: Real,
-}
-
-impl Default for ImpedanceGains {
-    fn default() -> Self {
-        ImpedanceGains {
-            m_li: 100.0,
-            d_li: 250.0,
-            p_li: 500.0,
-            m_oi: 300.0,
-            d_oi: 50000.0,
-            p_oi: 100.0,
-        }
-    }
-}
-
-impl Default for Laws {
-    fn default() -> Self {
-        use Law::*;
-        Laws {
-            x: Position,
-            y: Force,
-            z: Impedance,
-            rx: Impedance,
-            ry: Position,
-            rz: Impedance,
-        }
-    }
-}
-
-impl Default for Controller {
-    fn default() -> Self {
-        Controller {
-            rate_hz: 1000.0,
-            laws: Laws::default(),
-            f_d_n: 500.0,
-            selection: Selection::default(),
-            position: PositionGains::default(),
-            force: ForceGains::default(),
-            impedance: ImpedanceGains::default(),
-            cond_max: 100.0,
-            damping_lambda: 0.05,
-            position_ki: 0.0,
-            dob_hz: 0.0,
-            ft_timeout_s: 0.05,
-            ft_fallback_ramp_s: 0.5,
-            contact_loss_s: 0.05,
-            release_ramp_s: 0.5,
-            saturate_efforts: true,
-        }
-    }
-}
-
 impl Cylinders {
     pub fn radius(&self, seg: &Segment) -> Real {
         self.radius_m.unwrap_or((seg.r1_m + seg.r2_m) / 2.0)
@@ -585,140 +368,4 @@ impl Scenario {
     pub fn default_named(name: &str) -> Scenario {
         toml::from_str(&format!("name = {:?}", name)).expect("defaults deserialize")
     }
-}
-
-/// Faults injected into a run (issue 7), each off unless `enabled`. Times are sim times (s);
-/// tips are indices into the acting cylinders (0 = the first acting one; an empty list
-/// means all of them).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize, Default)]
-#[serde(deny_unknown_fields, default)]
-pub struct Faults {
-    pub ft_dropout: FtDropout,
-    pub ft_bias_step: FtBiasStep,
-    pub tip_retreat: TipRetreat,
-    pub tip_stuck: TipStuck,
-    pub encoder_glitch: EncoderGlitch,
-}
-
-/// How a dropped-out F/T sensor reads.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
-#[serde(rename_all = "snake_case")]
-pub enum DropoutKind {
-    /// Lost samples (NaN, flagged invalid by the interface).
-    #[default]
-    Nan,
-    /// The last reading repeats unchanged (a hung interface: looks valid).
-    Frozen,
-}
-
-/// The F/T sensor stops reading from `start_s` for `duration_s`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct FtDropout {
-    pub enabled: bool,
-    pub start_s: Real,
-    pub duration_s: Real,
-    pub kind: DropoutKind,
-}
-impl Default for FtDropout {
-    fn default() -> Self {
-        FtDropout {
-            enabled: false,
-            start_s: 9.0,
-            duration_s: 0.02,
-            kind: DropoutKind::Nan,
-        }
-    }
-}
-
-/// The F/T bias jumps at `t_s` by the given amounts (in S), e.g. a temperature step.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct FtBiasStep {
-    pub enabled: bool,
-    pub t_s: Real,
-    pub force_n: [Real; 3],
-    pub torque_nm: [Real; 3],
-}
-impl Default for FtBiasStep {
-    fn default() -> Self {
-        FtBiasStep {
-            enabled: false,
-            t_s: 9.0,
-            force_n: [0.0; 3],
-            torque_nm: [0.0; 3],
-        }
-    }
-}
-
-/// From `t_s` the tips retract at `speed_m_s` (contact is lost; slower than the force law
-/// can follow, about 0.13 m/s here, the segment chases them and contact is regained).
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TipRetreat {
-    pub enabled: bool,
-    pub t_s: Real,
-    pub speed_m_s: Real,
-    pub tips: Vec<usize>,
-}
-impl Default for TipRetreat {
-    fn default() -> Self {
-        TipRetreat {
-            enabled: false,
-            t_s: 6.0,
-            speed_m_s: 0.5,
-            tips: Vec::new(),
-        }
-    }
-}
-
-/// From `t_s` the tips' valves stick open: each pushes at its force limit whatever the
-/// schedule, following the segment.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct TipStuck {
-    pub enabled: bool,
-    pub t_s: Real,
-    pub tips: Vec<usize>,
-}
-impl Default for TipStuck {
-    fn default() -> Self {
-        TipStuck {
-            enabled: false,
-            t_s: 6.0,
-            tips: vec![0],
-        }
-    }
-}
-
-/// Encoder `joint` (1..6) reads `offset` (rad or m) off for `duration_s` from `start_s`.
-#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct EncoderGlitch {
-    pub enabled: bool,
-    pub joint: usize,
-    pub start_s: Real,
-    pub duration_s: Real,
-    pub offset: Real,
-}
-impl Default for EncoderGlitch {
-    fn default() -> Self {
-        EncoderGlitch {
-            enabled: false,
-            joint: 2,
-            start_s: 9.5,
-            duration_s: 0.005,
-            offset: 0.01,
-        }
-    }
-}
-
-/// Bits of the trace's `faults` column (which injected faults are active at a sample).
-pub mod fault_bits {
-    pub const FT_DROPOUT: u32 = 1;
-    pub const FT_SATURATED: u32 = 2;
-    pub const FT_BIAS_STEP: u32 = 4;
-    pub const TIP_RETREAT: u32 = 8;
-    pub const TIP_STUCK: u32 = 16;
-    pub const ENCODER_GLITCH: u32 = 32;
 }

@@ -294,8 +294,66 @@ pub fn cylinders(
         .collect()
 }
 
+/// The static scene of a placement, from the scenario and the segment's start pose `X_WT0`:
+/// what the plant builds its bodies from and the replay draws, so both see the same geometry.
+#[derive(Debug, Clone)]
+pub struct Layout {
+    pub sector: Sector,
+    /// Convex pieces of the segment collider.
+    pub pieces: usize,
+    /// The segment frame T at t = 0 (W).
+    pub X_WT0: Iso,
+    pub ring: RingGeometry,
+    /// Every thrust cylinder; those that act on the segment have `acts`.
+    pub cylinders: Vec<Cylinder>,
+}
+
+impl Layout {
+    pub fn new(sc: &crate::scenario::Scenario, X_WT0: &Iso) -> Layout {
+        let sector = Sector::from_segment(&sc.segment);
+        let pieces = sc.segment.pieces;
+        let ring = ring(&sc.ring, &sector, pieces, sc.robot.q0_rad, X_WT0);
+        let y_rear = X_WT0.translation.vector.y - sector.w / 2.0;
+        let cylinders = cylinders(&sc.cylinders, &sc.segment, &sector, X_WT0, y_rear);
+        Layout {
+            sector,
+            pieces,
+            X_WT0: *X_WT0,
+            ring,
+            cylinders,
+        }
+    }
+
+    /// The cylinders that act on the segment, in order (the trace's `tip0`, `tip1`, ...).
+    pub fn acting(&self) -> impl Iterator<Item = &Cylinder> {
+        self.cylinders.iter().filter(|c| c.acts)
+    }
+}
+
 /// Commanded stroke of a cylinder at time `t` (m): advance at `speed` from `start_s` until the
 /// stroke is used, then hold.
 pub fn stroke_command(c: &Cylinders, t: Real) -> Real {
     (c.speed_m_s * (t - c.start_s)).clamp(0.0, c.stroke_m)
+}
+
+/// The constraint frame C (paper Fig. 7): origin at the midpoint of the acting tips, y along
+/// the thrust (W.y), x radial through the midpoint, z = x × y. Without tips, C sits at the
+/// segment with x radial through it.
+pub fn constraint_frame(
+    tips_W: &[Vector3<Real>],
+    p_T: &Vector3<Real>,
+) -> (Vector3<Real>, Matrix3<Real>) {
+    let p = if tips_W.is_empty() {
+        *p_T
+    } else {
+        tips_W.iter().fold(Vector3::zeros(), |s, t| s + t) / tips_W.len() as Real
+    };
+    let y = Vector3::y();
+    let mut x = Vector3::new(p.x, 0.0, p.z);
+    if x.norm() < 1e-9 {
+        x = Vector3::z();
+    }
+    x.normalize_mut();
+    let z = x.cross(&y);
+    (p, Matrix3::from_columns(&[x, y, z]))
 }

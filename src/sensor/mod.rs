@@ -1,192 +1,24 @@
-//! What the controller may see (DESIGN.md §6): the 6-axis F/T sensor in S, the joint
-//! encoders, and the thrust cylinders' stroke sensors (the tip positions, from which the
-//! controller aligns its constraint frame with the acting tips). Noise, bias, low-pass,
-//! quantization and dropout are scenario options, all seeded.
-use crate::scenario;
+//! What the controller may see (DESIGN.md §6): the 6-axis F/T sensor in S ([`ft`]), the
+//! joint encoders ([`encoder`]), and each thrust cylinder's stroke sensor ([`stroke`]), from
+//! which the controller computes the tip positions with the cylinder geometry it was given.
+//! Noise, bias, low-pass, quantization and dropout are scenario options, all seeded.
+pub mod encoder;
+pub mod ft;
+pub mod stroke;
+
+pub use encoder::Encoders;
+pub use ft::{FtReading, FtSensor};
+pub use stroke::StrokeSensors;
+
 use crate::Real;
-use nalgebra::{Rotation3, Vector3};
-use rand::{Rng, SeedableRng};
+use rand::Rng;
 use rand_chacha::ChaCha8Rng;
 
-type V3 = Vector3<Real>;
-
 /// A standard normal draw (Box-Muller, our own so the stream is stable).
-fn gauss(rng: &mut ChaCha8Rng) -> Real {
+pub(crate) fn gauss(rng: &mut ChaCha8Rng) -> Real {
     let u1: Real = rng.random_range(Real::EPSILON..1.0);
     let u2: Real = rng.random_range(0.0..1.0);
     (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos()
-}
-
-/// One F/T reading: the contact wrench on the segment, in S, about S's origin.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct FtReading {
-    pub force_S: V3,
-    pub torque_S: V3,
-    /// False for a lost sample (its values are NaN).
-    pub valid: bool,
-    /// Some axis was clipped at the measuring range.
-    pub saturated: bool,
-}
-
-/// The F/T sensor: ideal gravity and inertia compensation (the reading is the contact
-/// wrench), then bias (and an injected bias step), white noise, the measuring range
-/// (clipping, flagged), first-order low-pass, random dropout and an injected dropout window.
-pub struct FtSensor {
-    cfg: scenario::Sensor,
-    dropout: scenario::FtDropout,
-    bias_step: scenario::FtBiasStep,
-    rng: ChaCha8Rng,
-    filt: Option<(V3, V3)>,
-    last: Option<FtReading>,
-}
-
-impl FtSensor {
-    pub fn new(cfg: &scenario::Sensor, faults: &scenario::Faults, seed: u64) -> Self {
-        FtSensor {
-            cfg: cfg.clone(),
-            dropout: faults.ft_dropout.clone(),
-            bias_step: faults.ft_bias_step.clone(),
-            rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5345_4e53_4f52),
-            filt: None,
-            last: None,
-        }
-    }
-
-    /// Whether the injected dropout window covers time `t`.
-    pub fn dropout_active(&self, t: Real) -> bool {
-        let d = &self.dropout;
-        d.enabled && t >= d.start_s && t < d.start_s + d.duration_s
-    }
-
-    /// Whether the injected bias step is in effect at time `t`.
-    pub fn bias_step_active(&self, t: Real) -> bool {
-        self.bias_step.enabled && t >= self.bias_step.t_s
-    }
-
-    /// Samples the wrench `(f_W, τ_W about p_S)` at time `t` with the sensor at pose
-    /// `R_WS`, `dt` after the previous sample.
-    pub fn sample(
-        &mut self,
-        t_s: Real,
-        f_W: &V3,
-        tau_W: &V3,
-        R_WS: &Rotation3<Real>,
-        dt: Real,
-    ) -> FtReading {
-        let c = &self.cfg;
-        let mut f = R_WS.inverse() * f_W + V3::from(c.bias_force_n);
-        let mut t = R_WS.inverse() * tau_W + V3::from(c.bias_torque_nm);
-        if self.bias_step_active(t_s) {
-            f += V3::from(self.bias_step.force_n);
-            t += V3::from(self.bias_step.torque_nm);
-        }
-        if c.noise_force_n > 0.0 || c.noise_torque_nm > 0.0 {
-            for k in 0..3 {
-                f[k] += c.noise_force_n * gauss(&mut self.rng);
-                t[k] += c.noise_torque_nm * gauss(&mut self.rng);
-            }
-        }
-        let mut saturated = false;
-        for (v, r) in [(&mut f, c.range_force_n), (&mut t, c.range_torque_nm)] {
-            if r > 0.0 {
-                for x in v.iter_mut() {
-                    if x.abs() > r {
-                        saturated = true;
-                        *x = x.clamp(-r, r);
-                    }
-                }
-            }
-        }
-        if c.lowpass_hz > 0.0 {
-            let a = 1.0 - (-std::f64::consts::TAU * c.lowpass_hz * dt).exp();
-            let (pf, pt) = self.filt.get_or_insert((f, t));
-            *pf += (f - *pf) * a;
-            *pt += (t - *pt) * a;
-            f = *pf;
-            t = *pt;
-        }
-        let lost =
-            c.dropout_probability > 0.0 && self.rng.random_range(0.0..1.0) < c.dropout_probability;
-        if self.dropout_active(t_s) {
-            if let (scenario::DropoutKind::Frozen, Some(last)) = (self.dropout.kind, self.last) {
-                return last;
-            }
-        }
-        if lost || self.dropout_active(t_s) {
-            let nan = V3::repeat(Real::NAN);
-            return FtReading {
-                force_S: nan,
-                torque_S: nan,
-                valid: false,
-                saturated: false,
-            };
-        }
-        let r = FtReading {
-            force_S: f,
-            torque_S: t,
-            valid: true,
-            saturated,
-        };
-        self.last = Some(r);
-        r
-    }
-}
-
-/// Joint encoders: quantization and white noise on q and q̇.
-pub struct Encoders {
-    cfg: scenario::Encoder,
-    glitch: scenario::EncoderGlitch,
-    rng: ChaCha8Rng,
-}
-
-impl Encoders {
-    pub fn new(cfg: &scenario::Encoder, faults: &scenario::Faults, seed: u64) -> Self {
-        Encoders {
-            cfg: cfg.clone(),
-            glitch: faults.encoder_glitch.clone(),
-            rng: ChaCha8Rng::seed_from_u64(seed ^ 0x454e_434f_4445),
-        }
-    }
-
-    /// Whether the injected encoder glitch is on at time `t`.
-    pub fn glitch_active(&self, t: Real) -> bool {
-        let g = &self.glitch;
-        g.enabled && t >= g.start_s && t < g.start_s + g.duration_s
-    }
-
-    /// Reads `q`, `qd` (true) at time `t` into `q_out`, `qd_out`; joint 0 (fixed `q0`,
-    /// known) is exact.
-    pub fn sample(
-        &mut self,
-        t: Real,
-        q: &[Real],
-        qd: &[Real],
-        q_out: &mut [Real],
-        qd_out: &mut [Real],
-    ) {
-        let c = &self.cfg;
-        let glitch = self.glitch_active(t);
-        for k in 0..q.len() {
-            let mut a = q[k];
-            let mut b = qd[k];
-            if k > 0 {
-                if c.quantization > 0.0 {
-                    a = (a / c.quantization).round() * c.quantization;
-                }
-                if c.noise_q > 0.0 {
-                    a += c.noise_q * gauss(&mut self.rng);
-                }
-                if c.noise_qd > 0.0 {
-                    b += c.noise_qd * gauss(&mut self.rng);
-                }
-            }
-            if glitch && k == self.glitch.joint {
-                a += self.glitch.offset;
-            }
-            q_out[k] = a;
-            qd_out[k] = b;
-        }
-    }
 }
 
 /// Everything the controller receives at one sample.
@@ -196,6 +28,19 @@ pub struct Measurements {
     pub q: Vec<Real>,
     pub qd: Vec<Real>,
     pub ft: FtReading,
-    /// Tip (ball-centre) positions of the acting cylinders, W, from their stroke sensors.
-    pub tips_W: Vec<V3>,
+    /// Stroke of each acting cylinder (m), in the order of the plant's acting tips.
+    pub strokes: Vec<Real>,
+}
+
+impl Measurements {
+    /// Zeroed measurements for `nq` joints and `n_tips` acting cylinders.
+    pub fn new(nq: usize, n_tips: usize) -> Measurements {
+        Measurements {
+            t: 0.0,
+            q: vec![0.0; nq],
+            qd: vec![0.0; nq],
+            ft: FtReading::zero(),
+            strokes: vec![0.0; n_tips],
+        }
+    }
 }

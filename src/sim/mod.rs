@@ -1,5 +1,6 @@
 //! The simulation: building a run from a scenario ([`setup`]) and the loop (plant step,
 //! sensor sample, controller update, apply command, trace push).
+pub mod fixtures;
 pub mod run;
 pub mod setup;
 

@@ -1,132 +1,394 @@
-//! The loop, in its stages: plant step, sensor sample, controller update, apply command,
-//! trace push; and its health checks (NaN/inf, runaway joint speed).
+//! The loop. Every controller sample: sense (encoders, F/T, strokes), control, record
+//! (metrics and the trace row); every plant step: check health, apply the command and step
+//! the plant (MuJoCo's `mj_step` idea: stages in a visible order, each a call).
 use super::Built;
-use crate::control::{constraint_frame, Controller};
-use crate::report::{passes, Metrics, Sample, Summary};
-use crate::scenario::{scenario_hash, ContactMode};
-use crate::sensor::{Encoders, FtSensor, Measurements};
-use crate::trace::TraceWriter;
+use crate::control::Controller;
+use crate::model::Iso;
+use crate::report::{FinalState, Metrics, RunInfo, Sample, Summary};
+use crate::scenario::{fault_bits, scenario_hash};
+use crate::scene::constraint_frame;
+use crate::sensor::{Encoders, FtSensor, Measurements, StrokeSensors};
+use crate::trace::{JointUnit, Mode, Record, Schema, SourceRecord, Status, TraceWriter};
 use crate::Real;
-use nalgebra::{Point3, Rotation3, Vector3};
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
 type V3 = Vector3<Real>;
-
-/// Trace column names (units in the names).
-pub fn trace_header(n_tips: usize) -> Vec<String> {
-    let mut h: Vec<String> = vec!["t_s".into(), "mode".into()];
-    let units = ["rad", "rad", "rad", "m", "rad", "rad", "rad"];
-    for (k, u) in units.iter().enumerate() {
-        h.push(format!("q{k}_{u}"));
-    }
-    for (k, u) in units.iter().enumerate() {
-        h.push(format!("qd{k}_{u}_s"));
-    }
-    for k in 0..7 {
-        h.push(format!("tau{k}_{}", if k == 3 { "n" } else { "nm" }));
-    }
-    for p in ["seg", "est"] {
-        for a in ["x", "y", "z"] {
-            h.push(format!("{p}_{a}_m"));
-        }
-        for a in ["x", "y", "z"] {
-            h.push(format!("{p}_rot{a}_rad"));
-        }
-    }
-    for a in ["fx_n", "fy_n", "fz_n", "tx_nm", "ty_nm", "tz_nm"] {
-        h.push(format!("sensor_C_{a}"));
-    }
-    let mut src = vec!["ring".to_string()];
-    src.extend((0..n_tips).map(|k| format!("tip{k}")));
-    for s in &src {
-        for a in ["fx_n", "fy_n", "fz_n", "px_m", "py_m", "pz_m", "pen_m"] {
-            h.push(format!("{s}_{a}"));
-        }
-    }
-    for k in 0..n_tips {
-        h.push(format!("cyl{k}_stroke_m"));
-        h.push(format!("cyl{k}_force_n"));
-    }
-    for a in ["x", "y", "z", "rx", "ry", "rz"] {
-        h.push(format!("S_{a}"));
-    }
-    // the controller's resolved acceleration in C (m/s², rad/s²): its laws' output,
-    // before the feedback linearization adds the model terms and -Jᵀ F
-    for a in [
-        "x_m_s2",
-        "y_m_s2",
-        "z_m_s2",
-        "rx_rad_s2",
-        "ry_rad_s2",
-        "rz_rad_s2",
-    ] {
-        h.push(format!("a_C_{a}"));
-    }
-    for c in [
-        "cond",
-        "damped",
-        "saturated",
-        "ft_held",
-        "face_angle_rad",
-        "face_gap_m",
-        "ft_fallback",
-        "faults",
-    ] {
-        h.push(c.into());
-    }
-    h
-}
 
 /// Result of a run: its summary (also for divergence: `stable: false`).
 pub struct RunResult {
     pub summary: Summary,
 }
 
-/// Face angle and gap of the segment's leading face against the ring face (truth).
-pub fn face_metrics(b: &Built) -> (Real, Real) {
-    let x_wt = b.env.segment_pose(&b.plant);
-    let n_t = x_wt.rotation * V3::y();
-    let x_wr = b.env.ring_pose(&b.plant);
-    let n_r = x_wr.rotation * V3::y();
-    let angle = n_t.dot(&n_r).clamp(-1.0, 1.0).acos();
-    let p_r = x_wr.translation.vector;
-    let s = &b.env.sector;
-    let mut gap: Real = 0.0;
-    for r in [s.r1, s.r2] {
-        for th in [-s.phi / 2.0, s.phi / 2.0] {
-            let c = x_wt
-                .transform_point(&Point3::from(s.point(r, th, s.w / 2.0)))
-                .coords;
-            gap = gap.max(n_r.dot(&(c - p_r)).abs());
-        }
-    }
-    (angle, gap)
+/// The trace schema of a built run: its joints' units and its acting cylinders.
+pub fn trace_schema(b: &Built) -> Schema {
+    let units = b
+        .nominal
+        .joints
+        .iter()
+        .map(|j| match j.kind {
+            crate::model::JointKind::Prismatic => JointUnit::M,
+            _ => JointUnit::Rad,
+        })
+        .collect();
+    Schema::new(units, b.plant.truth().n_tips())
 }
 
-/// The trace's `faults` column: which injected faults act at time `t`
-/// ([`crate::scenario::fault_bits`]).
-fn fault_bits(b: &Built, ft: &FtSensor, enc: &Encoders, meas: &Measurements, t: Real) -> u32 {
-    use crate::scenario::fault_bits::*;
-    let mut bits = 0;
-    if ft.dropout_active(t) {
-        bits |= FT_DROPOUT;
+/// The state of one run's loop: sensors, controller, metrics and scratch, made once.
+struct Loop<'a> {
+    b: &'a mut Built,
+    ctrl: Controller,
+    ft: FtSensor,
+    enc: Encoders,
+    strokes: StrokeSensors,
+    meas: Measurements,
+    metrics: Metrics,
+    /// True joint state, true strokes, commanded efforts.
+    q: Vec<Real>,
+    qd: Vec<Real>,
+    stroke_true: Vec<Real>,
+    tau: Vec<Real>,
+    /// The sensor's URDF link (looked up once).
+    sensor_link: usize,
+    X_WT0: Iso,
+    /// Scratch of the trace row.
+    sources: Vec<SourceRecord>,
+    cylinders: Vec<(Real, Real)>,
+    tips_W: Vec<V3>,
+    /// Free joints (checked for health; locked ones do not move).
+    free: Vec<usize>,
+    dt_ctrl: Real,
+}
+
+impl<'a> Loop<'a> {
+    fn new(b: &'a mut Built) -> Loop<'a> {
+        let sc = &b.scenario;
+        let every = samples_every(b);
+        let setup = b.controller_setup();
+        let ctrl = Controller::new(b.controller_model.clone(), &sc.controller, setup);
+        let nq = b.nominal.nq();
+        let n_tips = b.plant.truth().n_tips();
+        let sensor_link = b.nominal.frames[b.sensor_frame].body_link(&b.nominal);
+        let free = (0..nq).filter(|k| !b.locked.contains(k)).collect();
+        Loop {
+            ft: FtSensor::new(&sc.sensor, &sc.faults, sc.seed),
+            enc: Encoders::new(&sc.encoder, &sc.faults, sc.seed, &b.locked),
+            strokes: StrokeSensors::new(&sc.stroke, sc.seed),
+            meas: Measurements::new(nq, n_tips),
+            metrics: Metrics::default(),
+            q: vec![0.0; nq],
+            qd: vec![0.0; nq],
+            stroke_true: vec![0.0; n_tips],
+            tau: vec![0.0; nq],
+            sensor_link,
+            X_WT0: b.plant.truth().segment_pose(),
+            sources: vec![SourceRecord::default(); 1 + n_tips],
+            cylinders: vec![(0.0, 0.0); n_tips],
+            tips_W: vec![V3::zeros(); n_tips],
+            free,
+            dt_ctrl: sc.sim.dt_s * every as Real,
+            ctrl,
+            b,
+        }
     }
-    if meas.ft.saturated {
-        bits |= FT_SATURATED;
+
+    /// Sense: the encoders, the F/T sensor (the contact wrench about S, in S) and the stroke
+    /// sensors read the truth at time `t`.
+    fn sense(&mut self, t: Real) -> Iso {
+        let truth = self.b.plant.truth();
+        truth.q_into(&mut self.q);
+        truth.qd_into(&mut self.qd);
+        let x_ws = truth.link_pose(self.sensor_link);
+        let (f_w, t_w) = truth.wrench_about(&x_ws.translation.vector);
+        for (a, s) in self.stroke_true.iter_mut().enumerate() {
+            *s = truth.stroke(a);
+        }
+        let m = &mut self.meas;
+        m.t = t;
+        self.enc.sample(t, &self.q, &self.qd, &mut m.q, &mut m.qd);
+        let r_ws = x_ws.rotation.to_rotation_matrix();
+        m.ft = self.ft.sample(t, &f_w, &t_w, &r_ws, self.dt_ctrl);
+        self.strokes.sample(&self.stroke_true, &mut m.strokes);
+        x_ws
     }
-    if ft.bias_step_active(t) {
-        bits |= FT_BIAS_STEP;
+
+    /// Control: one controller update; its efforts become the command.
+    fn control(&mut self) -> crate::control::ControlStatus {
+        let st = *self.ctrl.update(&self.meas);
+        self.tau.copy_from_slice(self.ctrl.tau());
+        st
     }
-    let n = b.env.acting.len();
-    if (0..n).any(|a| b.env.tip_retreats(a, t)) {
-        bits |= TIP_RETREAT;
+
+    /// Record: the metrics' sample (the reading in the true C frame, from the true tips) and
+    /// the trace row.
+    fn record(
+        &mut self,
+        t: Real,
+        x_ws: &Iso,
+        st: &crate::control::ControlStatus,
+        trace: Option<&mut TraceWriter>,
+    ) -> crate::error::Result<()> {
+        let truth = self.b.plant.truth();
+        let t_end = self.b.scenario.sim.t_end_s;
+        let x_wt = truth.segment_pose();
+        for (a, p) in self.tips_W.iter_mut().enumerate() {
+            *p = truth.tip_position(a);
+        }
+        let (_, r_wc) = constraint_frame(&self.tips_W, &x_wt.translation.vector);
+        let ft = &self.meas.ft;
+        let r_ws = x_ws.rotation.to_rotation_matrix();
+        let fc = r_wc.transpose() * (r_ws * ft.force_S);
+        let tc = r_wc.transpose() * (r_ws * ft.torque_S);
+        let tip_f = (0..truth.n_tips())
+            .map(|a| truth.tip(a).force_W.norm())
+            .fold(0.0, Real::max);
+        let ring_f = truth.ring().force_W.norm();
+        let (fa, fg) = truth.face_metrics();
+        self.metrics.push(&Sample {
+            t,
+            t_end,
+            tip_force_n: tip_f,
+            ring_force_n: ring_f,
+            sensor_fy: if ft.valid { fc.y } else { Real::NAN },
+            sensor_tx: if ft.valid { tc.x } else { 0.0 },
+            s: &st.s,
+            cond: st.cond,
+            damped: st.damped,
+            saturated: st.saturated,
+            ft_held: st.ft_held,
+            ft_fallback: st.ft_fallback,
+            face_angle: fa,
+        });
+        let Some(w) = trace else {
+            return Ok(());
+        };
+        for (r, s) in self.sources.iter_mut().zip(truth.sources()) {
+            *r = SourceRecord {
+                force_W: s.force_W.into(),
+                point_W: s.point_W.into(),
+                penetration_m: s.penetration_m,
+            };
+        }
+        for (a, c) in self.cylinders.iter_mut().enumerate() {
+            *c = (truth.stroke(a), truth.cylinder_force(a));
+        }
+        let q_est =
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(st.R_WT));
+        let rv0 = self.X_WT0.rotation;
+        let pose6 = |p: &V3, r: &UnitQuaternion<Real>| {
+            let rv = (r * rv0.inverse()).scaled_axis();
+            [p.x, p.y, p.z, rv.x, rv.y, rv.z]
+        };
+        let status = Status {
+            cond: st.cond,
+            damped: st.damped,
+            saturated: st.saturated,
+            ft_held: st.ft_held,
+            face_angle_rad: fa,
+            face_gap_m: fg,
+            ft_fallback: st.ft_fallback,
+            faults: self.fault_bits(t),
+        };
+        w.write(&Record {
+            t,
+            mode: Mode::of(ring_f, tip_f),
+            q: &self.q,
+            qd: &self.qd,
+            tau: &self.tau,
+            seg: pose6(&x_wt.translation.vector, &x_wt.rotation),
+            est: pose6(&st.p_WT, &q_est),
+            sensor_C: st.wrench_C,
+            sources: &self.sources,
+            cylinders: &self.cylinders,
+            s: st.s,
+            a_C: st.a_C,
+            status,
+        })
     }
-    if (0..n).any(|a| b.env.tip_stuck(a, t)) {
-        bits |= TIP_STUCK;
+
+    /// The trace's `faults` column: which injected faults act at time `t`.
+    fn fault_bits(&self, t: Real) -> u32 {
+        use fault_bits::*;
+        let f = &self.b.scenario.faults;
+        let n = self.b.plant.truth().n_tips();
+        let mut bits = 0;
+        for (on, bit) in [
+            (self.ft.dropout_active(t), FT_DROPOUT),
+            (self.meas.ft.saturated, FT_SATURATED),
+            (self.ft.bias_step_active(t), FT_BIAS_STEP),
+            ((0..n).any(|a| f.tip_retreat.acts_on(a, t)), TIP_RETREAT),
+            ((0..n).any(|a| f.tip_stuck.acts_on(a, t)), TIP_STUCK),
+            (self.enc.glitch_active(t), ENCODER_GLITCH),
+        ] {
+            if on {
+                bits |= bit;
+            }
+        }
+        bits
     }
-    if enc.glitch_active(t) {
-        bits |= ENCODER_GLITCH;
+
+    /// Health: a non-finite state or effort, or a runaway joint speed, stops the run.
+    fn health(&self, t: Real) -> Option<String> {
+        let sim = &self.b.scenario.sim;
+        let name = |k: usize| &self.b.nominal.joints[k].name;
+        let (q, qd, tau) = (&self.q, &self.qd, &self.tau);
+        if let Some(&k) = (self.free.iter())
+            .find(|&&k| !q[k].is_finite() || !qd[k].is_finite() || !tau[k].is_finite())
+        {
+            return Some(format!(
+                "non-finite state or torque at joint {} (t = {t:.3} s)",
+                name(k)
+            ));
+        }
+        if let Some(&k) = self
+            .free
+            .iter()
+            .find(|&&k| qd[k].abs() > sim.max_joint_speed)
+        {
+            return Some(format!(
+                "runaway: |q̇| of joint {} = {:.3} > sim.max_joint_speed = {} (t = {t:.3} s)",
+                name(k),
+                qd[k],
+                sim.max_joint_speed
+            ));
+        }
+        None
     }
-    bits
+
+    /// The true final state: face angle and gap, and the in-plane errors of the truth and of
+    /// the estimate.
+    fn final_state(&self) -> FinalState {
+        let truth = self.b.plant.truth();
+        let (fa, fg) = truth.face_metrics();
+        let n_r = truth.layout().ring.face_normal_W();
+        let p_d = self.X_WT0.translation.vector;
+        let inplane = |p: V3| {
+            let e = p - p_d;
+            (e - n_r * n_r.dot(&e)).norm()
+        };
+        FinalState {
+            face_angle_rad: fa,
+            face_gap_m: fg,
+            inplane_error_m: inplane(truth.segment_pose().translation.vector),
+            inplane_error_estimate_m: inplane(self.ctrl.status.p_WT),
+        }
+    }
+}
+
+/// Plant steps per controller sample.
+fn samples_every(b: &Built) -> usize {
+    let s = &b.scenario;
+    (1.0 / (s.controller.rate_hz * s.sim.dt_s)).round().max(1.0) as usize
+}
+
+/// A run in progress: [`run`] is `Runner::new`, [`Runner::advance`] until it says stop,
+/// [`Runner::finish`]. Public so that tests can watch the loop step by step.
+pub struct Runner<'a> {
+    lp: Loop<'a>,
+    every: usize,
+    dt: Real,
+    t_end: Real,
+    n_steps: usize,
+    step: usize,
+    steps: usize,
+    stop: Option<String>,
+    interrupted: bool,
+    wall: std::time::Instant,
+}
+
+impl<'a> Runner<'a> {
+    pub fn new(b: &'a mut Built) -> Runner<'a> {
+        let every = samples_every(b);
+        let (dt, t_end) = (b.scenario.sim.dt_s, b.scenario.sim.t_end_s);
+        Runner {
+            every,
+            dt,
+            t_end,
+            n_steps: (t_end / dt).round() as usize,
+            step: 0,
+            steps: 0,
+            stop: None,
+            interrupted: false,
+            wall: std::time::Instant::now(),
+            lp: Loop::new(b),
+        }
+    }
+
+    /// Time of the next step (s).
+    pub fn t(&self) -> Real {
+        self.step as Real * self.dt
+    }
+
+    /// One loop iteration at the current time: the controller sample (if due), then the
+    /// health checks and one plant step. Returns whether the run goes on.
+    pub fn advance(
+        &mut self,
+        trace: Option<&mut TraceWriter>,
+        progress: &mut impl FnMut(Real),
+    ) -> crate::error::Result<bool> {
+        let (step, t) = (self.step, self.t());
+        let sample = step % self.every == 0;
+        if sample {
+            let x_ws = self.lp.sense(t);
+            let st = self.lp.control();
+            self.lp.record(t, &x_ws, &st, trace)?;
+            if step % (self.every * 100) == 0 {
+                progress(t / self.t_end);
+            }
+        }
+        if step == self.n_steps {
+            return Ok(false);
+        }
+        if sample && super::interrupted() {
+            self.interrupted = true;
+            return Ok(false);
+        }
+        if let Some(why) = self.lp.health(t) {
+            self.stop = Some(why);
+            return Ok(false);
+        }
+        self.lp.b.plant.step(t, &self.lp.tau);
+        self.steps += 1;
+        self.step += 1;
+        Ok(true)
+    }
+
+    /// The plant, read-only, between steps.
+    pub fn plant(&self) -> &crate::plant::Plant {
+        &self.lp.b.plant
+    }
+
+    /// The plant, for settings such as [`crate::plant::Plant::set_engine_observer`].
+    pub fn plant_mut(&mut self) -> &mut crate::plant::Plant {
+        &mut self.lp.b.plant
+    }
+
+    /// The summary of what ran.
+    pub fn finish(self) -> RunResult {
+        let stable = self.stop.is_none();
+        let mut stop = self.stop;
+        if self.interrupted {
+            stop = Some(format!(
+                "interrupted (Ctrl-C) at t = {:.3} s",
+                self.steps as Real * self.dt
+            ));
+        }
+        let sc = &self.lp.b.scenario;
+        let info = RunInfo {
+            scenario: sc.name.clone(),
+            scenario_hash: scenario_hash(sc),
+            seed: sc.seed,
+            contact: sc.contact.as_str().into(),
+            t_end_s: self.t_end,
+            steps: self.steps,
+            wall_s: self.wall.elapsed().as_secs_f64(),
+            stop_reason: stop,
+            stable,
+            complete: !self.interrupted,
+        };
+        RunResult {
+            summary: Summary::build(info, &self.lp.metrics, &self.lp.final_state()),
+        }
+    }
 }
 
 /// Runs the scenario to its end (or until it diverges), streaming the trace.
@@ -134,225 +396,9 @@ pub fn run(
     b: &mut Built,
     mut trace: Option<&mut TraceWriter>,
     mut progress: impl FnMut(Real),
-) -> std::io::Result<RunResult> {
-    let wall = std::time::Instant::now();
-    let sc = b.scenario.clone();
-    let dt = sc.sim.dt_s;
-    let every = (1.0 / (sc.controller.rate_hz * dt)).round().max(1.0) as usize;
-    let dt_ctrl = dt * every as Real;
-    let n_steps = (sc.sim.t_end_s / dt).round() as usize;
-    let mut ctrl = Controller::new(
-        b.controller_model.clone(),
-        &sc.controller,
-        b.segment_frame,
-        b.sensor_frame,
-    );
-    let mut ft = FtSensor::new(&sc.sensor, &sc.faults, sc.seed);
-    let mut enc = Encoders::new(&sc.encoder, &sc.faults, sc.seed);
-    let n_tips = b.env.acting.len();
-    let mut meas = Measurements {
-        t: 0.0,
-        q: vec![0.0; 7],
-        qd: vec![0.0; 7],
-        ft: crate::sensor::FtReading {
-            force_S: V3::zeros(),
-            torque_S: V3::zeros(),
-            valid: true,
-            saturated: false,
-        },
-        tips_W: vec![V3::zeros(); n_tips],
-    };
-    let mut metrics = Metrics::default();
-    let mut q = vec![0.0; 7];
-    let mut qd = vec![0.0; 7];
-    let mut row = Vec::with_capacity(256);
-    let x_wt0 = b.env.segment_pose(&b.plant);
-    let p_d = x_wt0.translation.vector;
-    let mut stop: Option<String> = None;
-    // the sensor's URDF link, looked up once (not per sample)
-    let sensor_link = b.nominal.frames[b.sensor_frame].body_link(&b.nominal);
-    let mut interrupted = false;
-    let mut steps = 0;
-    let mut tau = [0.0; 7];
-    let mut est = (V3::zeros(), nalgebra::Matrix3::identity());
-    for step in 0..=n_steps {
-        let t = step as Real * dt;
-        // sensor sample + controller update + trace, at the controller rate
-        if step % every == 0 {
-            b.plant.q_into(&mut q);
-            b.plant.qd_into(&mut qd);
-            let x_ws: nalgebra::Isometry3<Real> = b.plant.link_pose(sensor_link);
-            let (f_w, t_w) = b.env.wrench_about(&x_ws.translation.vector);
-            meas.t = t;
-            enc.sample(t, &q, &qd, &mut meas.q, &mut meas.qd);
-            meas.ft = ft.sample(t, &f_w, &t_w, &x_ws.rotation.to_rotation_matrix(), dt_ctrl);
-            for (s, k) in b.env.acting.iter().enumerate() {
-                meas.tips_W[s] = b.env.tip_position(&b.plant, *k);
-            }
-            let st = ctrl.update(&meas);
-            tau = st.tau;
-            est = (st.p_WT, st.R_WT);
-            // metrics: the sensor reading in the true C frame (from the true tips)
-            let x_wt = b.env.segment_pose(&b.plant);
-            let (_, r_wc) = constraint_frame(&meas.tips_W, &x_wt.translation.vector);
-            let f_s = meas.ft.force_S;
-            let t_s = meas.ft.torque_S;
-            let r_ws = x_ws.rotation.to_rotation_matrix();
-            let fc = r_wc.transpose() * (r_ws * f_s);
-            let tc = r_wc.transpose() * (r_ws * t_s);
-            let tip_f = b.env.sources[1..]
-                .iter()
-                .map(|s| s.force_W.norm())
-                .fold(0.0, Real::max);
-            let ring_f = b.env.sources[0].force_W.norm();
-            let (fa, fg) = face_metrics(b);
-            metrics.push(&Sample {
-                t,
-                t_end: sc.sim.t_end_s,
-                tip_force_n: tip_f,
-                ring_force_n: ring_f,
-                sensor_fy: if meas.ft.valid { fc.y } else { Real::NAN },
-                sensor_tx: if meas.ft.valid { tc.x } else { 0.0 },
-                s: &st.s,
-                cond: st.cond,
-                damped: st.damped,
-                saturated: st.saturated,
-                ft_held: st.ft_held,
-                ft_fallback: st.ft_fallback,
-                face_angle: fa,
-            });
-            if let Some(w) = trace.as_deref_mut() {
-                row.clear();
-                row.extend_from_slice(&q);
-                row.extend_from_slice(&qd);
-                row.extend_from_slice(&tau);
-                let rv0 = x_wt0.rotation;
-                for (p, r) in [
-                    (x_wt.translation.vector, x_wt.rotation),
-                    (
-                        est.0,
-                        nalgebra::UnitQuaternion::from_rotation_matrix(
-                            &Rotation3::from_matrix_unchecked(est.1),
-                        ),
-                    ),
-                ] {
-                    row.extend_from_slice(p.as_slice());
-                    row.extend_from_slice((r * rv0.inverse()).scaled_axis().as_slice());
-                }
-                row.extend_from_slice(&st.wrench_C);
-                for s in &b.env.sources {
-                    row.extend_from_slice(s.force_W.as_slice());
-                    row.extend_from_slice(s.point_W.as_slice());
-                    row.push(s.penetration_m);
-                }
-                for k in &b.env.acting {
-                    let tip = &b.env.tips[*k];
-                    row.push(b.env.tip_position(&b.plant, *k).y - tip.cylinder.p0_W.y);
-                    row.push(tip.cylinder_force_n);
-                }
-                row.extend_from_slice(&st.s);
-                row.extend_from_slice(&st.a_C);
-                row.extend_from_slice(&[
-                    st.cond,
-                    st.damped as u8 as Real,
-                    st.saturated as u8 as Real,
-                    st.ft_held as u8 as Real,
-                    fa,
-                    fg,
-                    st.ft_fallback as u8 as Real,
-                    fault_bits(b, &ft, &enc, &meas, t) as Real,
-                ]);
-                let mode = if ring_f > 1.0 {
-                    "ring"
-                } else if tip_f > 1.0 {
-                    "tips"
-                } else {
-                    "free"
-                };
-                w.row(t, mode, &row)?;
-            }
-            if step % (every * 100) == 0 {
-                progress(t / sc.sim.t_end_s);
-            }
-        }
-        if step == n_steps {
-            break;
-        }
-        if step % every == 0 && super::interrupted() {
-            interrupted = true;
-            break;
-        }
-        // health: NaN/inf and runaway speeds stop the run
-        if let Some(k) =
-            (1..7).find(|&k| !q[k].is_finite() || !qd[k].is_finite() || !tau[k].is_finite())
-        {
-            stop = Some(format!(
-                "non-finite state or torque at joint {} (t = {t:.3} s)",
-                b.nominal.joints[k].name
-            ));
-            break;
-        }
-        if let Some(k) = (1..7).find(|&k| qd[k].abs() > sc.sim.max_joint_speed) {
-            stop = Some(format!(
-                "runaway: |q̇| of joint {} = {:.3} > sim.max_joint_speed = {} (t = {t:.3} s)",
-                b.nominal.joints[k].name, qd[k], sc.sim.max_joint_speed
-            ));
-            break;
-        }
-        // apply command + plant step
-        b.plant.set_torques(&tau);
-        b.step_plant(t);
-        steps += 1;
-    }
+) -> crate::error::Result<RunResult> {
+    let mut r = Runner::new(b);
+    while r.advance(trace.as_deref_mut(), &mut progress)? {}
     progress(1.0);
-    let stable = stop.is_none();
-    if interrupted {
-        stop = Some(format!(
-            "interrupted (Ctrl-C) at t = {:.3} s",
-            steps as Real * dt
-        ));
-    }
-    let (fa, fg) = face_metrics(b);
-    let x_wt = b.env.segment_pose(&b.plant);
-    let n_r = b.env.ring.face_normal_W();
-    let inplane = |p: V3| {
-        let e = p - p_d;
-        (e - n_r * n_r.dot(&e)).norm()
-    };
-    let summary = Summary {
-        scenario: sc.name.clone(),
-        scenario_hash: scenario_hash(&sc),
-        seed: sc.seed,
-        contact: match sc.contact {
-            ContactMode::Engine => "engine".into(),
-            ContactMode::Analytic => "analytic".into(),
-        },
-        t_cylinder_contact_s: metrics.t_cyl,
-        t_ring_contact_s: metrics.t_ring,
-        force_y_mean_n: metrics.force_y_mean(),
-        force_y_std_n: metrics.force_y_std(),
-        force_y_final_n: metrics.force_y_final(),
-        torque_x_peak_nm: metrics.torque_x_peak(),
-        face_angle_final_rad: fa,
-        face_gap_final_m: fg,
-        inplane_error_final_m: inplane(x_wt.translation.vector),
-        stable,
-        pass: passes(stable, fa, fg) && !interrupted,
-        steps,
-        wall_s: wall.elapsed().as_secs_f64(),
-        stop_reason: stop,
-        t_end_s: sc.sim.t_end_s,
-        selection_max_jump: metrics.s_jump,
-        torque_x_peak_after_impact_nm: metrics.torque_x_peak_late(),
-        torque_x_align_mean_nm: metrics.torque_x_align_mean(),
-        t_aligned_s: metrics.t_aligned,
-        cond_max: metrics.cond_max,
-        damped_samples: metrics.damped,
-        saturated_samples: metrics.saturated,
-        ft_held_samples: metrics.ft_held,
-        inplane_error_estimate_final_m: inplane(est.0),
-        complete: !interrupted,
-        t_ft_fallback_s: metrics.t_fallback,
-    };
-    Ok(RunResult { summary })
+    Ok(r.finish())
 }

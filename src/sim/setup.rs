@@ -1,8 +1,9 @@
-//! From a scenario to a ready world: the nominal model (truth's description), the
-//! controller's perturbed model (paper §3.7), the rapier plant and the tunnel scene.
+//! From a scenario to a ready run: the nominal model (truth's description), the controller's
+//! perturbed model (paper §3.7), the plant (rapier multibody and tunnel scene), and what the
+//! controller is told at build time (its frames, the locked joints, the cylinder geometry).
+use crate::control::{ControllerSetup, CylinderGeometry};
 use crate::model::perturb::PerturbFactors;
 use crate::model::{self, ModelError, RobotModel};
-use crate::plant::env::Environment;
 use crate::plant::Plant;
 use crate::scenario::Scenario;
 use crate::scene::Sector;
@@ -27,8 +28,18 @@ pub enum SetupError {
         index: usize,
         n: usize,
     },
-    #[error("{file}: the robot must have 7 movable joints (q0..q6) for the erector controller, it has {n}")]
-    JointCount { file: PathBuf, n: usize },
+    #[error("{file}: the robot has {n} movable joints, {free} free besides the locked q0: the erector controller needs exactly 6 free joints")]
+    JointCount {
+        file: PathBuf,
+        n: usize,
+        free: usize,
+    },
+}
+
+impl From<SetupError> for crate::error::Error {
+    fn from(e: SetupError) -> Self {
+        crate::error::Error::Input(e.to_string())
+    }
 }
 
 /// Everything a run needs, built from one scenario.
@@ -40,13 +51,11 @@ pub struct Built {
     pub controller_model: RobotModel,
     pub perturbation: Option<PerturbFactors>,
     pub plant: Plant,
-    pub env: Environment,
     /// Frame ids (in both models) of the segment T and the sensor S.
     pub segment_frame: usize,
     pub sensor_frame: usize,
-    /// Wall time spent inside the engine's own step (`world.step()`), for the benchmark's
-    /// loop-overhead figure (not an output of the simulation).
-    pub engine_time: std::time::Duration,
+    /// Joints held during the placement (model indices): q0, the spine rotation.
+    pub locked: Vec<usize>,
 }
 
 /// Seed of the controller-model perturbation of a run with seed `seed`.
@@ -55,8 +64,13 @@ pub fn model_seed(seed: u64) -> u64 {
 }
 
 /// Builds the run. `urdf_path` is already resolved (relative paths are relative to the
-/// scenario file, see [`resolve_urdf`]).
-pub fn build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
+/// scenario file, see [`resolve_urdf`]). Every failure is bad input.
+pub fn build(sc: &Scenario, urdf_path: &Path) -> crate::error::Result<Built> {
+    Ok(try_build(sc, urdf_path)?)
+}
+
+/// As [`build`], with the setup's own error type.
+pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
     let robot = model::read_urdf(urdf_path)?;
     let mut desc = model::RobotDescription::from_urdf(&robot).map_err(|e| e.in_file(urdf_path))?;
     let link_index = |key: &'static str, name: &str| {
@@ -81,10 +95,13 @@ pub fn build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
         l.inertia = sector.inertia(sc.segment.mass_kg);
     }
     let nominal = RobotModel::compile(desc).map_err(|e| e.in_file(urdf_path))?;
-    if nominal.nq() != 7 {
+    let locked = vec![0];
+    let free = (0..nominal.nq()).filter(|k| !locked.contains(k)).count();
+    if free != 6 {
         return Err(SetupError::JointCount {
             file: urdf_path.into(),
             n: nominal.nq(),
+            free,
         });
     }
     let (controller_model, perturbation) = if sc.model_error.enabled {
@@ -95,34 +112,30 @@ pub fn build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
     } else {
         (nominal.clone(), None)
     };
-    let mut plant = Plant::new(&nominal, Some(&robot), &[(0, sc.robot.q0_rad)], sc.sim.dt_s);
-    plant.world.params.num_solver_iterations = sc.sim.solver_iterations.max(1);
-    plant.world.params.normalized_allowed_linear_error =
-        sc.sim.allowed_penetration_m / plant.world.params.length_unit;
-    plant.world.params.contact_softness = rapier3d_f64::prelude::SpringCoefficients::new(
-        sc.sim.dynamic_contact_natural_frequency_hz,
-        sc.sim.dynamic_contact_damping_ratio,
-    );
-    plant.world.params.static_contact_softness = rapier3d_f64::prelude::SpringCoefficients::new(
-        sc.sim.contact_natural_frequency_hz,
-        sc.sim.contact_damping_ratio,
-    );
     let mut q = vec![sc.robot.q0_rad];
     q.extend_from_slice(&sc.robot.q_start);
-    plant.set_state(&q, &[0.0; 7]);
-    let env = Environment::build(&mut plant, sc, seg_link);
-    let n = env.acting.len();
+    let plant = Plant::build(&nominal, sc, &[(0, sc.robot.q0_rad)], &q, seg_link);
+    check_fault_tips(sc, plant.truth().n_tips())?;
+    let segment_frame = nominal.frame_id(&sc.robot.segment_link)?;
+    let sensor_frame = nominal.frame_id(&sc.robot.sensor_link)?;
+    Ok(Built {
+        scenario: sc.clone(),
+        nominal,
+        controller_model,
+        perturbation,
+        plant,
+        segment_frame,
+        sensor_frame,
+        locked,
+    })
+}
+
+/// The faults' tip lists must name acting cylinders.
+fn check_fault_tips(sc: &Scenario, n: usize) -> Result<(), SetupError> {
+    let f = &sc.faults;
     for (key, on, tips) in [
-        (
-            "tip_retreat",
-            sc.faults.tip_retreat.enabled,
-            &sc.faults.tip_retreat.tips,
-        ),
-        (
-            "tip_stuck",
-            sc.faults.tip_stuck.enabled,
-            &sc.faults.tip_stuck.tips,
-        ),
+        ("tip_retreat", f.tip_retreat.enabled, &f.tip_retreat.tips),
+        ("tip_stuck", f.tip_stuck.enabled, &f.tip_stuck.tips),
     ] {
         if let Some(&index) = tips.iter().find(|&&i| on && i >= n) {
             return Err(SetupError::FaultTip {
@@ -133,19 +146,7 @@ pub fn build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
             });
         }
     }
-    let segment_frame = nominal.frame_id(&sc.robot.segment_link)?;
-    let sensor_frame = nominal.frame_id(&sc.robot.sensor_link)?;
-    Ok(Built {
-        scenario: sc.clone(),
-        nominal,
-        controller_model,
-        perturbation,
-        plant,
-        env,
-        segment_frame,
-        sensor_frame,
-        engine_time: std::time::Duration::ZERO,
-    })
+    Ok(())
 }
 
 /// The URDF path of a scenario: relative to the scenario file's directory.
@@ -159,21 +160,18 @@ pub fn resolve_urdf(sc: &Scenario, scenario_file: &Path) -> PathBuf {
 }
 
 impl Built {
-    /// The plant stage of a loop step at time `t` with the joint efforts already commanded:
-    /// cylinder targets, joint torques, analytic contact (if selected), engine step, contact
-    /// and cylinder read-back.
-    pub fn step_plant(&mut self, t: f64) {
-        self.env.command_cylinders(&mut self.plant, t);
-        self.plant.apply_torques();
-        if self.env.mode == crate::scenario::ContactMode::Analytic {
-            self.env.apply_analytic(&mut self.plant);
+    /// What the controller is told at build time: its frames, the locked joints and where
+    /// the acting cylinders are (their stroke-0 tips, stroking along W.y).
+    pub fn controller_setup(&self) -> ControllerSetup {
+        let layout = self.plant.truth().layout().clone();
+        ControllerSetup {
+            segment_frame: self.segment_frame,
+            sensor_frame: self.sensor_frame,
+            locked: self.locked.clone(),
+            cylinders: CylinderGeometry {
+                p0_W: layout.acting().map(|c| c.p0_W).collect(),
+                axis_W: Vector3::y(),
+            },
         }
-        let t0 = std::time::Instant::now();
-        self.plant.world.step();
-        self.engine_time += t0.elapsed();
-        if self.env.mode == crate::scenario::ContactMode::Engine {
-            self.env.read_engine_contacts(&self.plant);
-        }
-        self.env.read_cylinders(&self.plant);
     }
 }

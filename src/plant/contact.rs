@@ -1,0 +1,410 @@
+//! Contact between the segment and its environment (the ring face, the cylinder tips), in
+//! the two modes of DESIGN.md §5:
+//! - `analytic`: paper eq. (2)-(3) give each contact's normal force from parry point queries
+//!   (penetration, normal, point), applied as external forces on the segment (eq. 4-6
+//!   follow from the rigid body) and, reversed, on the tips;
+//! - `engine`: rapier's solver; the wrench on the segment is read back from the solver
+//!   manifolds (normal impulse / dt at each solver contact).
+//!
+//! Both modes report, per source (ring, each acting tip), the force on the segment, its
+//! application point and the penetration, measured the same way (the same probes).
+use super::env::Environment;
+use super::multibody::Multibody;
+use crate::model::Iso;
+use crate::scenario::{ContactLaw, ContactParams};
+use crate::Real;
+use nalgebra::{Point3, Vector3};
+use rapier3d_f64::math::{Pose, Vector};
+use rapier3d_f64::prelude::*;
+
+type V3 = Vector3<Real>;
+
+pub(super) fn v(x: &V3) -> Vector {
+    Vector::new(x.x, x.y, x.z)
+}
+pub(super) fn n(x: Vector) -> V3 {
+    V3::new(x.x, x.y, x.z)
+}
+
+/// Eq. (2): smooth switching function `g = atan(α (x - x_e)) / π + 1/2`, with `delta = x - x_e`
+/// the penetration (positive inside the environment).
+pub fn switching(alpha: Real, delta: Real) -> Real {
+    (alpha * delta).atan() / std::f64::consts::PI + 0.5
+}
+
+/// Eq. (3) normal force magnitude for penetration `delta` and its rate `delta_dot`
+/// (`x_e` stationary). `Exact`: as written (pulls for `delta < 0`); `Unilateral`: zero
+/// for `delta <= 0` and never negative.
+pub fn normal_force(law: ContactLaw, p: &ContactParams, delta: Real, delta_dot: Real) -> Real {
+    let f = switching(p.alpha_per_m, delta) * (p.ke_n_m * delta + p.de_n_s_m * delta_dot);
+    match law {
+        ContactLaw::Exact => f,
+        ContactLaw::Unilateral => {
+            if delta > 0.0 {
+                f.max(0.0)
+            } else {
+                0.0
+            }
+        }
+    }
+}
+
+/// One contact source's state over the last step.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ContactSource {
+    /// Force on the segment (N, W).
+    pub force_W: V3,
+    /// Application point (W): force-weighted mean of the contact points (the deepest point
+    /// when there is no force).
+    pub point_W: V3,
+    /// Largest penetration (m, >= 0).
+    pub penetration_m: Real,
+}
+
+impl Environment {
+    /// Whether the engine's broad and narrow phase have `other` near the segment (contact
+    /// points within rapier's prediction distance, 2 cm, after the last step): only then
+    /// are the parry probes run (their GJK queries were 14% of a run's time).
+    fn near(&self, plant: &Multibody, other: ColliderHandle) -> bool {
+        plant
+            .world
+            .narrow_phase
+            .contact_pair(self.segment_collider, other)
+            .is_some_and(|p| p.manifolds().iter().any(|m| !m.points.is_empty()))
+    }
+
+    /// Penetration, outward normal (direction that pushes the segment out) and point of each
+    /// leading-face sample point against the ring, for points inside the ring or within
+    /// `max_dist` in front of its face. `f(point_W, delta, n_out_W)`; `delta > 0` inside.
+    ///
+    /// The ring's face is flat (paper §2.2: "the surface of the segment's side is considered
+    /// flat and only the normal force ... is taken into account"): the depth is measured along
+    /// the face normal, and parry decides whether ring material backs the point (a point in a
+    /// joint gap or off the wall feels nothing). Nearest-surface projections gave side-face
+    /// normals at the ring's joint gaps (a 95 N pull, then a 2 kN spike, seen at 10.77 s).
+    fn ring_probe(
+        &self,
+        plant: &Multibody,
+        X_WT: &Iso,
+        max_dist: Real,
+        mut f: impl FnMut(V3, Real, V3),
+    ) {
+        if max_dist == Real::NEG_INFINITY {
+            return; // nothing near: see `near`
+        }
+        let x_wr: Pose = *plant.world.bodies[self.ring_body].position();
+        let n_r = n(x_wr.rotation * Vector::Y); // into the ring
+        let p_r = n(x_wr.translation);
+        for p_T in &self.face_points_T {
+            let p = X_WT.transform_point(&Point3::from(*p_T)).coords;
+            let depth = n_r.dot(&(p - p_r));
+            if depth <= -max_dist && !(depth == 0.0 && max_dist == 0.0) {
+                continue;
+            }
+            // the point's foot just behind the face must be ring material
+            let foot = p + n_r * (1e-6 - depth.min(0.0));
+            if !self.ring_contains(&x_wr, &foot) {
+                continue;
+            }
+            f(p, depth, -n_r);
+        }
+    }
+
+    /// Whether the ring (body pose `x_wr`) has material at `p` (W): the half-space test of
+    /// its convex pieces, which is what parry's `contains_point` on the ring compound
+    /// decides (tested equal away from the surface), at a fraction of its GJK's cost.
+    pub fn ring_contains(&self, x_wr: &Pose, p: &V3) -> bool {
+        let x: Iso = (*x_wr).into();
+        let p_r = x.inverse_transform_point(&Point3::from(*p)).coords;
+        self.ring_cells.iter().any(|c| c.contains(&p_r))
+    }
+
+    /// Penetration of tip `k`'s ball into the segment: (delta, n_out on the segment, point on
+    /// the segment surface), if within `max_dist`.
+    fn tip_probe(
+        &self,
+        plant: &Multibody,
+        X_WT: &Iso,
+        k: usize,
+        max_dist: Real,
+    ) -> Option<(Real, V3, V3)> {
+        let tip = &self.tips[k];
+        let c = n(plant.world.bodies[tip.body].translation());
+        let seg_shape = plant.world.colliders[self.segment_collider]
+            .shared_shape()
+            .clone();
+        let x_wt: Pose = (*X_WT).into();
+        let r = self.cyl.tip_radius_m;
+        let proj =
+            seg_shape.project_point_with_max_dist(&x_wt, v(&c), false, max_dist.max(0.1) + r)?;
+        let q = n(proj.point);
+        if !proj.is_inside && (q - c).norm() > max_dist + r {
+            return None;
+        }
+        let d = (q - c).norm().max(1e-15);
+        // n_out: pushes the segment away from the tip
+        let (delta, n_out) = if proj.is_inside {
+            (r + d, (c - q) / d)
+        } else {
+            (r - d, (q - c) / d)
+        };
+        Some((delta, n_out, q))
+    }
+
+    /// Computes the analytic contact forces (paper eq. 2-6) from the current state, applies
+    /// them to the segment and (reversed) to the tips, and records them. Call after the
+    /// plant's joint torques were applied (which reset the user forces) and before the step.
+    pub fn apply_analytic(&mut self, plant: &mut Multibody) {
+        let X_WT = self.segment_pose(plant);
+        let twist = self.segment_twist(plant);
+        let a = self.analytic.clone();
+        let cutoff = if a.law == ContactLaw::Exact {
+            a.exact_cutoff_m
+        } else {
+            0.0
+        };
+        // ring, eq. (3) on the deepest penetration, applied at the centre of pressure
+        // (penetration-weighted mean of the penetrating points); normal of the deepest point
+        let mut deepest: Option<(V3, Real, V3)> = None;
+        let mut cop = V3::zeros();
+        let mut wsum = 0.0;
+        let x_wt = X_WT;
+        let ring_near = self.near(plant, self.ring_collider);
+        self.ring_probe(
+            plant,
+            &x_wt,
+            if ring_near {
+                cutoff
+            } else {
+                Real::NEG_INFINITY
+            },
+            |p, delta, n_out| {
+                if deepest.is_none_or(|(_, d, _)| delta > d) {
+                    deepest = Some((p, delta, n_out));
+                }
+                if delta > 0.0 {
+                    cop += p * delta;
+                    wsum += delta;
+                }
+            },
+        );
+        let mut ring = Accum::default();
+        if let Some((p_deep, delta, n_out)) = deepest {
+            let p = if wsum > 0.0 { cop / wsum } else { p_deep };
+            let vp = self.segment_velocity_at(&twist, &p_deep);
+            let fnorm = normal_force(a.law, &a.ring, delta, -vp.dot(&n_out));
+            let f = n_out * fnorm + friction(a.friction, fnorm, &vp, &n_out);
+            ring.add(p, f, delta);
+        }
+        self.sources[0] = ring.finish();
+        for s in 0..self.acting.len() {
+            let k = self.acting[s];
+            let mut acc = Accum::default();
+            let tip_near = self.near(plant, self.tips[k].collider);
+            if let Some((delta, n_out, q)) = tip_near
+                .then(|| self.tip_probe(plant, &X_WT, k, cutoff))
+                .flatten()
+            {
+                let vt = n(plant.world.bodies[self.tips[k].body].linvel());
+                let vrel = self.segment_velocity_at(&twist, &q) - vt;
+                let fnorm = normal_force(a.law, &a.tips, delta, -vrel.dot(&n_out));
+                let f = n_out * fnorm + friction(a.friction, fnorm, &vrel, &n_out);
+                acc.add(q, f, delta);
+                let tb = self.tips[k].body;
+                plant.world.bodies[tb].reset_forces(false);
+                plant.world.bodies[tb].add_force(v(&-f), false);
+            }
+            self.sources[1 + s] = acc.finish();
+        }
+        let seg = &mut plant.world.bodies[self.segment_body];
+        for s in &self.sources {
+            if s.force_W != V3::zeros() {
+                seg.add_force_at_point(v(&s.force_W), v(&s.point_W), false);
+            }
+        }
+    }
+
+    /// Engine mode: reads the contact forces the solver applied during the last step, and
+    /// the penetrations by the same parry probes as the analytic mode.
+    pub fn read_engine_contacts(&mut self, plant: &Multibody) {
+        let dt = plant.world.params.dt;
+        // the scratch of the last step (no allocation per step)
+        let mut acc = std::mem::take(&mut self.acc);
+        acc.clear();
+        acc.resize(self.sources.len(), Accum::default());
+        for pair in plant
+            .world
+            .narrow_phase
+            .contact_pairs_with(self.segment_collider)
+        {
+            let (other, seg_is_1) = if pair.collider1 == self.segment_collider {
+                (pair.collider2, true)
+            } else {
+                (pair.collider1, false)
+            };
+            let Some(src) = self.source_of(other) else {
+                continue;
+            };
+            for m in pair.solver_manifolds() {
+                if !m
+                    .data
+                    .solver_flags
+                    .contains(SolverFlags::COMPUTE_RIGID_IMPULSES)
+                {
+                    continue;
+                }
+                // the normal points from collider 1 to collider 2; body 2 receives +n·impulse
+                let nrm = n(m.data.normal) * if seg_is_1 { -1.0 } else { 1.0 };
+                for sc in &m.data.solver_contacts {
+                    let id = (sc.contact_id[0] & 0x7fff_ffff) as usize;
+                    let imp = m.points.get(id).map(|p| p.data.impulse).unwrap_or(0.0);
+                    if imp == 0.0 {
+                        continue;
+                    }
+                    let (p1, p2) = m.data.solver_contact_world_points(sc, &plant.world.bodies);
+                    let p = (n(p1) + n(p2)) / 2.0;
+                    acc[src].add(p, nrm * (imp / dt), 0.0);
+                }
+            }
+        }
+        // penetrations, measured as in the analytic mode
+        let X_WT = self.segment_pose(plant);
+        let mut pen = 0.0_f64;
+        let mut deepest = None;
+        let ring_near = self.near(plant, self.ring_collider);
+        self.ring_probe(
+            plant,
+            &X_WT,
+            if ring_near { 0.0 } else { Real::NEG_INFINITY },
+            |p, d, _| {
+                if d > pen {
+                    pen = d;
+                    deepest = Some(p);
+                }
+            },
+        );
+        acc[0].depth = pen;
+        if let Some(p) = deepest {
+            acc[0].deepest = p;
+        }
+        for (s, &k) in self.acting.iter().enumerate() {
+            let tip_near = self.near(plant, self.tips[k].collider);
+            if let Some((d, _, q)) = tip_near
+                .then(|| self.tip_probe(plant, &X_WT, k, 0.0))
+                .flatten()
+            {
+                acc[1 + s].depth = acc[1 + s].depth.max(d);
+                acc[1 + s].deepest = q;
+            }
+        }
+        for (s, a) in acc.iter().enumerate() {
+            self.sources[s] = a.finish();
+        }
+        self.acc = acc;
+    }
+
+    fn source_of(&self, c: ColliderHandle) -> Option<usize> {
+        if c == self.ring_collider {
+            return Some(0);
+        }
+        self.acting
+            .iter()
+            .position(|&k| self.tips[k].collider == c)
+            .map(|s| 1 + s)
+    }
+}
+
+/// Regularized Coulomb friction on the segment opposing the tangential slip `v_rel`.
+fn friction(mu: Real, fnorm: Real, v_rel: &V3, n_out: &V3) -> V3 {
+    if mu <= 0.0 || fnorm <= 0.0 {
+        return V3::zeros();
+    }
+    let vt = v_rel - n_out * v_rel.dot(n_out);
+    let s = vt.norm();
+    if s < 1e-12 {
+        return V3::zeros();
+    }
+    // tanh regularization over 1 mm/s
+    -vt / s * mu * fnorm * (s / 1e-3).tanh()
+}
+
+/// A convex piece as the intersection of its faces' half-spaces `n·p <= d` (and its
+/// bounding box), in the frame it was placed in.
+#[derive(Debug, Clone)]
+pub(super) struct HalfSpaces {
+    lo: V3,
+    hi: V3,
+    planes: Vec<(V3, Real)>,
+}
+
+impl HalfSpaces {
+    /// From a convex polyhedron placed by `x`: each face's outward normal, and as its offset
+    /// the largest `n·p` over the vertices (the face's own plane).
+    pub(super) fn of(x: &Iso, shape: &SharedShape) -> HalfSpaces {
+        let poly = shape
+            .as_convex_polyhedron()
+            .expect("ring pieces are convex hulls");
+        let pts: Vec<V3> = poly
+            .points()
+            .iter()
+            .map(|p| x.transform_point(&Point3::from(n(*p))).coords)
+            .collect();
+        let planes = poly
+            .faces()
+            .iter()
+            .map(|f| {
+                let nrm = x.rotation * n(f.normal);
+                let d = pts.iter().map(|p| nrm.dot(p)).fold(Real::MIN, Real::max);
+                (nrm, d)
+            })
+            .collect();
+        let lo = pts.iter().fold(V3::repeat(Real::MAX), |a, p| a.inf(p));
+        let hi = pts.iter().fold(V3::repeat(Real::MIN), |a, p| a.sup(p));
+        HalfSpaces { lo, hi, planes }
+    }
+
+    #[inline]
+    fn contains(&self, p: &V3) -> bool {
+        (0..3).all(|k| p[k] >= self.lo[k] && p[k] <= self.hi[k])
+            && self.planes.iter().all(|(nrm, d)| nrm.dot(p) <= *d)
+    }
+}
+
+/// Force-weighted accumulation of a source's contact points.
+#[derive(Debug, Clone, Copy, Default)]
+pub(super) struct Accum {
+    f: V3,
+    moment_point: V3,
+    weight: Real,
+    depth: Real,
+    deepest: V3,
+    have_deepest: bool,
+}
+
+impl Accum {
+    fn add(&mut self, p: V3, f: V3, delta: Real) {
+        self.f += f;
+        let w = f.norm();
+        self.moment_point += p * w;
+        self.weight += w;
+        if delta > self.depth || !self.have_deepest {
+            if delta > self.depth {
+                self.depth = delta;
+            }
+            self.deepest = p;
+            self.have_deepest = true;
+        }
+    }
+    fn finish(&self) -> ContactSource {
+        let point = if self.weight > 0.0 {
+            self.moment_point / self.weight
+        } else {
+            self.deepest
+        };
+        ContactSource {
+            force_W: self.f,
+            point_W: point,
+            penetration_m: self.depth.max(0.0),
+        }
+    }
+}

@@ -1,0 +1,384 @@
+//! The trace's columns, in one table of groups (units in the names):
+//!
+//! | group | columns |
+//! |---|---|
+//! | time, mode | `t_s`, `mode` (`free`, `tips`, `ring`: which contact carries > 1 N) |
+//! | joints | `q{k}_{rad,m}`, `qd{k}_{rad,m}_s`, `tau{k}_{nm,n}` for every joint (truth; efforts commanded) |
+//! | segment pose | `seg_{x,y,z}_m`, `seg_rot{x,y,z}_rad` (truth; rotation vector of `R_WT(t) R_WT(0)ᵀ`) |
+//! | estimate | `est_*`, as `seg_*`, the controller's own forward kinematics |
+//! | sensed wrench | `sensor_C_{fx,fy,fz}_n`, `sensor_C_{tx,ty,tz}_nm` (in C, about T) |
+//! | contact sources | `{ring,tip0,..}_{fx,fy,fz}_n`, `_{px,py,pz}_m`, `_pen_m` (force on the segment, W) |
+//! | cylinders | `cyl{k}_stroke_m`, `cyl{k}_force_n` per acting cylinder |
+//! | selection | `S_{x,y,z,rx,ry,rz}` |
+//! | resolved acceleration | `a_C_{x,y,z}_m_s2`, `a_C_{rx,ry,rz}_rad_s2` (the laws' output in C) |
+//! | status | `cond`, `damped`, `saturated`, `ft_held`, `face_angle_rad`, `face_gap_m`, `ft_fallback`, `faults` |
+use crate::Real;
+
+/// A joint's unit: revolute (rad) or prismatic (m).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum JointUnit {
+    Rad,
+    M,
+}
+
+impl JointUnit {
+    fn pos(self) -> &'static str {
+        match self {
+            JointUnit::Rad => "rad",
+            JointUnit::M => "m",
+        }
+    }
+    fn effort(self) -> &'static str {
+        match self {
+            JointUnit::Rad => "nm",
+            JointUnit::M => "n",
+        }
+    }
+}
+
+/// Which contact carries force at a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Mode {
+    Free,
+    Tips,
+    Ring,
+}
+
+impl Mode {
+    pub fn as_str(self) -> &'static str {
+        match self {
+            Mode::Free => "free",
+            Mode::Tips => "tips",
+            Mode::Ring => "ring",
+        }
+    }
+    /// `ring` if the ring carries more than 1 N, else `tips` if a tip does, else `free`.
+    pub fn of(ring_force_n: Real, tip_force_n: Real) -> Mode {
+        if ring_force_n > 1.0 {
+            Mode::Ring
+        } else if tip_force_n > 1.0 {
+            Mode::Tips
+        } else {
+            Mode::Free
+        }
+    }
+}
+
+pub const POSE: [&str; 6] = ["x_m", "y_m", "z_m", "rotx_rad", "roty_rad", "rotz_rad"];
+pub const WRENCH: [&str; 6] = ["fx_n", "fy_n", "fz_n", "tx_nm", "ty_nm", "tz_nm"];
+pub const SOURCE: [&str; 7] = ["fx_n", "fy_n", "fz_n", "px_m", "py_m", "pz_m", "pen_m"];
+pub const AXES: [&str; 6] = ["x", "y", "z", "rx", "ry", "rz"];
+pub const ACCEL: [&str; 6] = [
+    "x_m_s2",
+    "y_m_s2",
+    "z_m_s2",
+    "rx_rad_s2",
+    "ry_rad_s2",
+    "rz_rad_s2",
+];
+pub const STATUS: [&str; 8] = [
+    "cond",
+    "damped",
+    "saturated",
+    "ft_held",
+    "face_angle_rad",
+    "face_gap_m",
+    "ft_fallback",
+    "faults",
+];
+
+/// The layout of one trace: the joints (their units) and the acting cylinders.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Schema {
+    pub joints: Vec<JointUnit>,
+    pub tips: usize,
+}
+
+/// Column indices of every group (the writer's order; the reader's lookup).
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Columns {
+    pub t: usize,
+    pub mode: usize,
+    pub q: Vec<usize>,
+    pub qd: Vec<usize>,
+    pub tau: Vec<usize>,
+    pub seg: [usize; 6],
+    pub est: [usize; 6],
+    pub sensor_C: [usize; 6],
+    /// `[ring, tip0, ...]`, each `[fx fy fz px py pz pen]`.
+    pub sources: Vec<[usize; 7]>,
+    /// Per acting cylinder `[stroke, force]`.
+    pub cylinders: Vec<[usize; 2]>,
+    pub s: [usize; 6],
+    pub a_C: [usize; 6],
+    /// In [`STATUS`] order.
+    pub status: [usize; 8],
+}
+
+impl Columns {
+    pub fn face_angle(&self) -> usize {
+        self.status[4]
+    }
+    pub fn face_gap(&self) -> usize {
+        self.status[5]
+    }
+}
+
+impl Schema {
+    pub fn new(joints: Vec<JointUnit>, tips: usize) -> Schema {
+        Schema { joints, tips }
+    }
+
+    /// Names of the contact sources: `ring`, `tip0`, ...
+    pub fn source_names(&self) -> Vec<String> {
+        std::iter::once("ring".to_string())
+            .chain((0..self.tips).map(|k| format!("tip{k}")))
+            .collect()
+    }
+
+    /// The header, and the index of every group, from one walk over the groups.
+    pub fn layout(&self) -> (Vec<String>, Columns) {
+        let mut h: Vec<String> = Vec::new();
+        let mut push = |name: String| {
+            h.push(name);
+            h.len() - 1
+        };
+        let t = push("t_s".into());
+        let mode = push("mode".into());
+        let q = (self.joints.iter().enumerate())
+            .map(|(k, u)| push(format!("q{k}_{}", u.pos())))
+            .collect();
+        let qd = (self.joints.iter().enumerate())
+            .map(|(k, u)| push(format!("qd{k}_{}_s", u.pos())))
+            .collect();
+        let tau = (self.joints.iter().enumerate())
+            .map(|(k, u)| push(format!("tau{k}_{}", u.effort())))
+            .collect();
+        let seg = POSE.map(|a| push(format!("seg_{a}")));
+        let est = POSE.map(|a| push(format!("est_{a}")));
+        let sensor_C = WRENCH.map(|a| push(format!("sensor_C_{a}")));
+        let sources = (self.source_names().iter())
+            .map(|s| SOURCE.map(|a| push(format!("{s}_{a}"))))
+            .collect();
+        let cylinders = (0..self.tips)
+            .map(|k| {
+                [
+                    push(format!("cyl{k}_stroke_m")),
+                    push(format!("cyl{k}_force_n")),
+                ]
+            })
+            .collect();
+        let s = AXES.map(|a| push(format!("S_{a}")));
+        let a_C = ACCEL.map(|a| push(format!("a_C_{a}")));
+        let status = STATUS.map(|a| push(a.to_string()));
+        let cols = Columns {
+            t,
+            mode,
+            q,
+            qd,
+            tau,
+            seg,
+            est,
+            sensor_C,
+            sources,
+            cylinders,
+            s,
+            a_C,
+            status,
+        };
+        (h, cols)
+    }
+
+    pub fn header(&self) -> Vec<String> {
+        self.layout().0
+    }
+
+    pub fn columns(&self) -> Columns {
+        self.layout().1
+    }
+
+    /// The schema a header was written with, if it is one: joints and tips counted by their
+    /// names, then the whole header compared with the one the schema writes.
+    pub fn of_header(header: &[String]) -> Option<Schema> {
+        let s = Schema::guess(header);
+        (s.header() == header).then_some(s)
+    }
+
+    /// Why a header is not a schema's: the first column that differs from the header of
+    /// the schema its joint and tip names suggest.
+    pub fn header_mismatch(header: &[String]) -> String {
+        let want = Schema::guess(header).header();
+        match (0..want.len().max(header.len())).find(|&i| want.get(i) != header.get(i)) {
+            Some(i) => match (header.get(i), want.get(i)) {
+                (Some(h), Some(w)) => format!("column {} is '{h}', expected '{w}'", i + 1),
+                (None, Some(w)) => format!(
+                    "{} columns, expected {} (no '{w}')",
+                    header.len(),
+                    want.len()
+                ),
+                (Some(h), None) => format!(
+                    "{} columns, expected {} (extra '{h}')",
+                    header.len(),
+                    want.len()
+                ),
+                (None, None) => unreachable!(),
+            },
+            None => "matches".into(),
+        }
+    }
+
+    /// The schema a header's joint (`q{k}_rad`, `q{k}_m`) and tip (`tip{k}_fx_n`) names
+    /// suggest.
+    fn guess(header: &[String]) -> Schema {
+        let joints: Vec<JointUnit> = (0..)
+            .map_while(|k| {
+                let rad = format!("q{k}_rad");
+                let m = format!("q{k}_m");
+                if header.contains(&rad) {
+                    Some(JointUnit::Rad)
+                } else if header.contains(&m) {
+                    Some(JointUnit::M)
+                } else {
+                    None
+                }
+            })
+            .collect();
+        let tips = (0..)
+            .take_while(|k| header.contains(&format!("tip{k}_fx_n")))
+            .count();
+        Schema::new(joints, tips)
+    }
+
+    pub fn width(&self) -> usize {
+        2 + 3 * self.joints.len() + 18 + 7 * (1 + self.tips) + 2 * self.tips + 12 + STATUS.len()
+    }
+}
+
+/// One contact source at a sample: force on the segment (W), application point, penetration.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct SourceRecord {
+    pub force_W: [Real; 3],
+    pub point_W: [Real; 3],
+    pub penetration_m: Real,
+}
+
+/// The controller's and the checks' flags at a sample.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Status {
+    pub cond: Real,
+    pub damped: bool,
+    pub saturated: bool,
+    pub ft_held: bool,
+    pub face_angle_rad: Real,
+    pub face_gap_m: Real,
+    pub ft_fallback: bool,
+    /// Bit mask of the active faults ([`crate::scenario::fault_bits`]).
+    pub faults: u32,
+}
+
+/// One row, by group: what the writer writes in the schema's order.
+#[derive(Debug, Clone, Copy)]
+pub struct Record<'a> {
+    pub t: Real,
+    pub mode: Mode,
+    pub q: &'a [Real],
+    pub qd: &'a [Real],
+    pub tau: &'a [Real],
+    pub seg: [Real; 6],
+    pub est: [Real; 6],
+    pub sensor_C: [Real; 6],
+    /// `[ring, tip0, ...]`.
+    pub sources: &'a [SourceRecord],
+    /// Per acting cylinder `(stroke_m, force_n)`.
+    pub cylinders: &'a [(Real, Real)],
+    pub s: [Real; 6],
+    pub a_C: [Real; 6],
+    pub status: Status,
+}
+
+impl Record<'_> {
+    /// The numbers after `t_s` and `mode`, in the schema's order.
+    pub fn values_into(&self, out: &mut Vec<Real>) {
+        out.clear();
+        out.extend_from_slice(self.q);
+        out.extend_from_slice(self.qd);
+        out.extend_from_slice(self.tau);
+        out.extend_from_slice(&self.seg);
+        out.extend_from_slice(&self.est);
+        out.extend_from_slice(&self.sensor_C);
+        for s in self.sources {
+            out.extend_from_slice(&s.force_W);
+            out.extend_from_slice(&s.point_W);
+            out.push(s.penetration_m);
+        }
+        for &(stroke, force) in self.cylinders {
+            out.push(stroke);
+            out.push(force);
+        }
+        out.extend_from_slice(&self.s);
+        out.extend_from_slice(&self.a_C);
+        let b = |x: bool| x as u8 as Real;
+        let st = &self.status;
+        out.extend_from_slice(&[
+            st.cond,
+            b(st.damped),
+            b(st.saturated),
+            b(st.ft_held),
+            st.face_angle_rad,
+            st.face_gap_m,
+            b(st.ft_fallback),
+            st.faults as Real,
+        ]);
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The paper erector's header as it was written before the schema existed (7 joints, q3
+    /// prismatic, 2 tips): the schema must reproduce it name for name.
+    #[test]
+    fn schema_reproduces_the_paper_header_and_indexes_it() {
+        use JointUnit::*;
+        let s = Schema::new(vec![Rad, Rad, Rad, M, Rad, Rad, Rad], 2);
+        let (h, c) = s.layout();
+        assert_eq!(h.len(), s.width());
+        assert_eq!(&h[..4], ["t_s", "mode", "q0_rad", "q1_rad"]);
+        assert_eq!(h[5], "q3_m");
+        assert_eq!(h[c.qd[3]], "qd3_m_s");
+        assert_eq!(h[c.tau[3]], "tau3_n");
+        assert_eq!(h[c.tau[4]], "tau4_nm");
+        assert_eq!(h[c.sources[2][6]], "tip1_pen_m");
+        assert_eq!(h[c.cylinders[1][1]], "cyl1_force_n");
+        assert_eq!(h[c.face_angle()], "face_angle_rad");
+        assert_eq!(h.last().unwrap(), "faults");
+        assert_eq!(Schema::of_header(&h), Some(s.clone()));
+        // a permuted or truncated header is not a schema's
+        let mut p = h.clone();
+        p.swap(3, 4);
+        assert_eq!(Schema::of_header(&p), None);
+        assert_eq!(Schema::of_header(&h[..h.len() - 1]), None);
+        // the record writes exactly one value per numeric column
+        let z = [0.0; 7];
+        let src = [SourceRecord::default(); 3];
+        let r = Record {
+            t: 0.0,
+            mode: Mode::Free,
+            q: &z,
+            qd: &z,
+            tau: &z,
+            seg: [0.0; 6],
+            est: [0.0; 6],
+            sensor_C: [0.0; 6],
+            sources: &src,
+            cylinders: &[(0.0, 0.0); 2],
+            s: [0.0; 6],
+            a_C: [0.0; 6],
+            status: Status::default(),
+        };
+        let mut v = Vec::new();
+        r.values_into(&mut v);
+        assert_eq!(v.len() + 2, h.len());
+    }
+}
