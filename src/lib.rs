@@ -1,8 +1,10 @@
 //! erector: co-simulation of a shield-TBM segment erector under hybrid
-//! position/force/impedance control (paper `000_9b82d8dfd12a1f67`, DESIGN.md).
+//! position/force/impedance control (paper `000_9b82d8dfd12a1f67`, `docs/DESIGN.md`).
 //!
 //! Data flow, one direction: URDF + scenario -> [`model`] (what the controller believes) and
-//! [`plant`] (the rapier3d-f64 truth) -> sim loop -> trace -> reports.
+//! [`plant`] (the rapier3d-f64 truth) -> [`sim`] loop (sense, control, record, step) ->
+//! [`trace`] -> [`report`]. The modules are layered ([`LAYERS`]): each uses only modules of
+//! its own layer or below (tested by `tests/layers.rs`).
 #![allow(non_snake_case)] // frame letters carry meaning: X_WT, p_WT_W, J_WT_W
 
 pub mod batch;
@@ -23,3 +25,15 @@ pub mod trace;
 
 /// The one scalar type of the project.
 pub type Real = f64;
+
+/// The layers of `src/`, bottom first: a module may use its own layer and those below.
+pub const LAYERS: &[&[&str]] = &[
+    &["error"],
+    &["model", "trace", "report"],
+    &["dynamics", "scenario"],
+    &["scene", "sensor", "output"],
+    &["control", "plant"],
+    &["sim"],
+    &["batch", "replay"],
+    &["cli"],
+];

@@ -8,7 +8,7 @@ use crate::sim::fixtures::{bench_measurements, bench_states, time_it, Stat, BENC
 use crate::sim::{self, run::trace_schema};
 use clap::Args;
 use serde::Serialize;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Args, Debug)]
@@ -62,10 +62,18 @@ pub struct Bench {
     pub cores: usize,
 }
 
-pub fn run(a: BenchArgs) -> anyhow::Result<()> {
-    let sc = scenario::load(&a.scenario, &a.sets, None, None)?;
-    let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
-    let b = sim::build(&sc, &urdf)?;
+/// The controller's model kernels and the controller update, each on changing states.
+struct Kernels {
+    crba: Stat,
+    bias: Stat,
+    gravity: Stat,
+    jacobian: Stat,
+    jdot_qdot: Stat,
+    all_terms: Stat,
+    controller: Stat,
+}
+
+fn kernels(b: &sim::Built, sc: &scenario::Scenario) -> Kernels {
     let m = b.controller_model.clone();
     let seg = b.segment_frame;
     let mut d = DynData::new(&m);
@@ -99,62 +107,87 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     });
     std::hint::black_box(rnea(&m, &mut d, next(), &qd, &qd)[0]);
     let mut ctrl = Controller::new(m.clone(), &sc.controller, b.controller_setup());
-    let mut meas = bench_measurements(&b, &BENCH_Q, &qd);
+    let mut meas = bench_measurements(b, &BENCH_Q, &qd);
     let ctrl_t = time_it(nb, per, || {
         meas.q.copy_from_slice(next());
         ctrl.update(&meas);
         std::hint::black_box(ctrl.tau()[1]);
     });
-    // the bare engine step of the same world, both modes (robot at rest, no contact)
-    let step_t = |mode: ContactMode| -> anyhow::Result<Stat> {
+    Kernels {
+        crba: crba_t,
+        bias: bias_t,
+        gravity: grav_t,
+        jacobian: jac_t,
+        jdot_qdot: jd_t,
+        all_terms: all_t,
+        controller: ctrl_t,
+    }
+}
+
+/// The bare engine step of the scenario's world (robot at rest, no contact).
+fn engine_step(sc: &scenario::Scenario, urdf: &Path, mode: ContactMode) -> anyhow::Result<Stat> {
+    let mut s = sc.clone();
+    s.contact = mode;
+    let mut bb = sim::build(&s, urdf)?;
+    Ok(time_it(50, 40, || bb.plant.engine_step()))
+}
+
+/// The erector's multibody alone (no scene), at rest without gravity.
+fn arm_alone_step(b: &sim::Built, sc: &scenario::Scenario) -> Stat {
+    let mut p =
+        crate::plant::Multibody::new(&b.nominal, true, &[(0, sc.robot.q0_rad)], sc.sim.dt_s);
+    p.configure(&sc.sim);
+    p.set_gravity(nalgebra::Vector3::zeros());
+    let mut q = vec![sc.robot.q0_rad];
+    q.extend_from_slice(&sc.robot.q_start);
+    p.set_state(&q, &vec![0.0; q.len()]);
+    time_it(50, 40, || p.step())
+}
+
+/// The whole run, the best of three (the VM's neighbours only ever add time), with or
+/// without its trace: (wall s, inside the engine's step s, steps).
+fn whole_run(
+    sc: &scenario::Scenario,
+    urdf: &Path,
+    mode: ContactMode,
+    traced: bool,
+) -> anyhow::Result<(f64, f64, usize)> {
+    let mut best = (f64::INFINITY, 0.0, 0);
+    for _ in 0..3 {
         let mut s = sc.clone();
         s.contact = mode;
-        let mut bb = sim::build(&s, &urdf)?;
-        Ok(time_it(50, 40, || bb.plant.engine_step()))
-    };
-    let pse = step_t(ContactMode::Engine)?;
-    let psa = step_t(ContactMode::Analytic)?;
-    let psr = {
-        let mut p =
-            crate::plant::Multibody::new(&b.nominal, true, &[(0, sc.robot.q0_rad)], sc.sim.dt_s);
-        p.configure(&sc.sim);
-        p.set_gravity(nalgebra::Vector3::zeros());
-        let mut q = vec![sc.robot.q0_rad];
-        q.extend_from_slice(&sc.robot.q_start);
-        p.set_state(&q, &vec![0.0; q.len()]);
-        time_it(50, 40, || p.step())
-    };
-    // whole paper run (the best of three: the VM's neighbours only ever add time), without
-    // and with its trace; the engine's own share measured inside the same run
-    let whole = |mode: ContactMode, traced: bool| -> anyhow::Result<(f64, f64, usize)> {
-        let mut best = (f64::INFINITY, 0.0, 0);
-        for _ in 0..3 {
-            let mut s = sc.clone();
-            s.contact = mode;
-            let mut bb = sim::build(&s, &urdf)?;
-            let tmp =
-                std::env::temp_dir().join(format!("erector-bench-{}.csv", std::process::id()));
-            let mut tw = if traced {
-                Some(crate::trace::TraceWriter::create(&tmp, &trace_schema(&bb))?)
-            } else {
-                None
-            };
-            let t = Instant::now();
-            let r = sim::run::run(&mut bb, tw.as_mut(), |_| {})?;
-            if let Some(w) = tw {
-                w.finish()?;
-            }
-            let wall = t.elapsed().as_secs_f64();
-            let _ = std::fs::remove_file(&tmp);
-            if wall < best.0 {
-                best = (wall, bb.plant.engine_time().as_secs_f64(), r.summary.steps);
-            }
+        let mut bb = sim::build(&s, urdf)?;
+        let tmp = std::env::temp_dir().join(format!("erector-bench-{}.csv", std::process::id()));
+        let mut tw = if traced {
+            Some(crate::trace::TraceWriter::create(&tmp, &trace_schema(&bb))?)
+        } else {
+            None
+        };
+        let t = Instant::now();
+        let r = sim::run::run(&mut bb, tw.as_mut(), |_| {})?;
+        if let Some(w) = tw {
+            w.finish()?;
         }
-        Ok(best)
-    };
-    let (we, ee, ne) = whole(ContactMode::Engine, false)?;
-    let (wa, ea, na) = whole(ContactMode::Analytic, false)?;
-    let (wt, _, nt) = whole(ContactMode::Engine, true)?;
+        let wall = t.elapsed().as_secs_f64();
+        let _ = std::fs::remove_file(&tmp);
+        if wall < best.0 {
+            best = (wall, bb.plant.engine_time().as_secs_f64(), r.summary.steps);
+        }
+    }
+    Ok(best)
+}
+
+pub fn run(a: BenchArgs) -> anyhow::Result<()> {
+    let sc = scenario::load(&a.scenario, &a.sets, None, None)?;
+    let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
+    let b = sim::build(&sc, &urdf)?;
+    let k = kernels(&b, &sc);
+    let pse = engine_step(&sc, &urdf, ContactMode::Engine)?;
+    let psa = engine_step(&sc, &urdf, ContactMode::Analytic)?;
+    let psr = arm_alone_step(&b, &sc);
+    let (we, ee, ne) = whole_run(&sc, &urdf, ContactMode::Engine, false)?;
+    let (wa, ea, na) = whole_run(&sc, &urdf, ContactMode::Analytic, false)?;
+    let (wt, _, nt) = whole_run(&sc, &urdf, ContactMode::Engine, true)?;
     let sim_ms = |n: usize| n as f64 * sc.sim.dt_s * 1e3;
     if a.loop_only {
         let v = serde_json::json!({
@@ -187,13 +220,13 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
     let mcn = mc(cores)?;
     let bench = Bench {
         machine: machine(),
-        crba: crba_t,
-        bias_rnea: bias_t,
-        gravity: grav_t,
-        jacobian: jac_t,
-        jdot_qdot: jd_t,
-        all_model_terms: all_t,
-        controller_update: ctrl_t,
+        crba: k.crba,
+        bias_rnea: k.bias,
+        gravity: k.gravity,
+        jacobian: k.jacobian,
+        jdot_qdot: k.jdot_qdot,
+        all_model_terms: k.all_terms,
+        controller_update: k.controller,
         plant_step_engine: pse,
         plant_step_analytic: psa,
         plant_step_arm_only: psr,

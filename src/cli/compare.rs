@@ -106,7 +106,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     });
     write_json(&out.join("compare.json"), &j)?;
     if a.plot {
-        crate::report::plot::compare_figures(&out)?;
+        crate::report::figures::compare_figures(&out)?;
     }
     if a.replay {
         super::replay::write_recording(&out, &out.join("replay.rrd"), 1, a.quiet || a.json)?;

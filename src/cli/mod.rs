@@ -80,7 +80,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Replay(a) => replay::run(a),
         Command::Check(a) => check::run(a),
         Command::Plot { dir } => {
-            let figs = crate::report::plot::plot_dir(&dir)
+            let figs = crate::report::figures::plot_dir(&dir)
                 .map_err(|e| crate::error::Error::Input(format!("{e:#}")))?;
             println!(
                 "wrote {} in {} (.svg and .png)",

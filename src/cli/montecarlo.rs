@@ -86,35 +86,11 @@ pub fn run(a: MonteCarloArgs) -> anyhow::Result<()> {
         "seed": seed, "runs": a.runs, "shard": shard.0, "of": shard.1,
     });
     // --resume: the rows already written by an earlier (interrupted) run of the same batch
-    let mut kept: Vec<(usize, String)> = Vec::new();
-    if a.resume && out.join("runs.csv").exists() {
-        let old: serde_json::Value = std::fs::read_to_string(out.join("batch.json"))
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok())
-            .ok_or_else(|| Error::Input(format!("{}: --resume: no batch.json", out.display())))?;
-        for k in ["scenario_hash", "seed", "runs", "shard", "of"] {
-            if old[k] != meta[k] {
-                return Err(Error::Input(format!(
-                    "{}: --resume: {k} {} differs from this batch's {}",
-                    out.display(),
-                    old[k],
-                    meta[k]
-                ))
-                .into());
-            }
-        }
-        let text = std::fs::read_to_string(out.join("runs.csv"))?;
-        kept = text
-            .lines()
-            .skip(1)
-            .filter_map(|l| {
-                l.split(',')
-                    .next()
-                    .and_then(|s| s.parse().ok())
-                    .map(|i| (i, l.to_string()))
-            })
-            .collect();
-    }
+    let kept = if a.resume {
+        resumed_rows(&out, &meta)?
+    } else {
+        Vec::new()
+    };
     let todo: Vec<usize> = indices
         .iter()
         .copied()
@@ -150,7 +126,7 @@ pub fn run(a: MonteCarloArgs) -> anyhow::Result<()> {
     let summary = batch::write_batch(&out, &csv, complete)?;
     write_json(&out.join("batch.json"), &meta)?;
     if a.plot {
-        crate::report::plot::batch_figures(&out)?;
+        crate::report::figures::batch_figures(&out)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);
@@ -184,4 +160,41 @@ pub fn run(a: MonteCarloArgs) -> anyhow::Result<()> {
         .into());
     }
     Ok(())
+}
+
+/// The rows of `out/runs.csv` of an earlier run of the same batch (its `batch.json` must
+/// match `meta` on scenario, seed, run count and shard), by run index.
+fn resumed_rows(
+    out: &std::path::Path,
+    meta: &serde_json::Value,
+) -> anyhow::Result<Vec<(usize, String)>> {
+    if !out.join("runs.csv").exists() {
+        return Ok(Vec::new());
+    }
+    let old: serde_json::Value = std::fs::read_to_string(out.join("batch.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .ok_or_else(|| Error::Input(format!("{}: --resume: no batch.json", out.display())))?;
+    for k in ["scenario_hash", "seed", "runs", "shard", "of"] {
+        if old[k] != meta[k] {
+            return Err(Error::Input(format!(
+                "{}: --resume: {k} {} differs from this batch's {}",
+                out.display(),
+                old[k],
+                meta[k]
+            ))
+            .into());
+        }
+    }
+    let text = std::fs::read_to_string(out.join("runs.csv"))?;
+    Ok(text
+        .lines()
+        .skip(1)
+        .filter_map(|l| {
+            l.split(',')
+                .next()
+                .and_then(|s| s.parse().ok())
+                .map(|i| (i, l.to_string()))
+        })
+        .collect())
 }

@@ -71,7 +71,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let s = &result.summary;
     dir.finish(Some(trace), s)?;
     if a.plot {
-        crate::report::plot::run_figures(&out)?;
+        crate::report::figures::run_figures(&out)?;
     }
     if a.replay {
         super::replay::write_recording(&out, &out.join("replay.rrd"), 1, a.quiet || a.json)?;

@@ -75,7 +75,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     });
     write_json(&out.join("batch.json"), &meta)?;
     if a.plot {
-        crate::report::plot::sweep_figures(&out)?;
+        crate::report::figures::sweep_figures(&out)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&summary)?);

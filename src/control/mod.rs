@@ -23,12 +23,14 @@
 //! C.y, so `f_d = 500 N` means "the sensor reads +500 N along C.y". The force law's position
 //! is the segment's displacement relative to the tips since the force axis engaged (bumpless
 //! transfer; the tips move with C).
+mod io;
 pub mod laws;
 pub mod linearization;
 pub mod observer;
 pub mod selection;
 pub mod supervision;
 
+pub use io::{ControlStatus, ControllerSetup, CylinderGeometry};
 pub use selection::selection;
 
 use crate::dynamics::{jacobian, kinematics, DynData};
@@ -44,56 +46,6 @@ use selection::Trigger;
 use supervision::{ContactSupervisor, FtSupervisor, Release};
 
 type V3 = Vector3<Real>;
-
-/// What the controller reports each update (for the trace).
-#[derive(Debug, Clone, Copy, Default)]
-pub struct ControlStatus {
-    /// Selection diagonal (C axes x, y, z, rx, ry, rz).
-    pub s: [Real; 6],
-    /// Condition number of the 6x6 Jacobian and whether the damped inverse was used.
-    pub cond: Real,
-    pub damped: bool,
-    /// Whether any effort hit the URDF limit (saturated).
-    pub saturated: bool,
-    /// The controller's estimate of the segment pose (W).
-    pub p_WT: V3,
-    pub R_WT: Matrix3<Real>,
-    /// Sensed wrench on the segment in C (about T): [f; τ].
-    pub wrench_C: [Real; 6],
-    /// Resolved acceleration in C.
-    pub a_C: [Real; 6],
-    /// Whether the F/T reading was held from an earlier sample (lost, frozen or saturated).
-    pub ft_held: bool,
-    /// Whether the controller has fallen back to position control (F/T timeout).
-    pub ft_fallback: bool,
-}
-
-/// Where the acting thrust cylinders are: each tip (ball centre) at stroke 0 and the axis it
-/// strokes along (W). The controller's only knowledge of the tips besides their strokes.
-#[derive(Debug, Clone, PartialEq)]
-pub struct CylinderGeometry {
-    pub p0_W: Vec<V3>,
-    pub axis_W: V3,
-}
-
-impl CylinderGeometry {
-    /// Tip positions from the strokes: `p0 + axis · stroke`.
-    pub fn tips_into(&self, strokes: &[Real], out: &mut [V3]) {
-        for ((o, p0), s) in out.iter_mut().zip(&self.p0_W).zip(strokes) {
-            *o = p0 + self.axis_W * *s;
-        }
-    }
-}
-
-/// The frames the controller needs (frame ids of its model) and which joints stay locked.
-#[derive(Debug, Clone)]
-pub struct ControllerSetup {
-    pub segment_frame: usize,
-    pub sensor_frame: usize,
-    /// Joints held during a placement (q0); the other six are the controller's.
-    pub locked: Vec<usize>,
-    pub cylinders: CylinderGeometry,
-}
 
 /// The model's terms at one update, on the free joints.
 struct Terms {

@@ -4,7 +4,7 @@
 //! - [`RobotDescription`]: the URDF as validated data, one entry per link and per joint
 //!   (link inertials in the link frame, joint origins, axes, limits). Perturbation
 //!   ([`perturb`]) acts here, link by link.
-//! - [`RobotModel`]: immutable and compiled for the algorithms of [`crate::dynamics`]:
+//! - [`RobotModel`]: immutable and compiled for the algorithms of `dynamics`:
 //!   links joined by fixed joints are merged into one *body* per movable joint (body 0 is
 //!   the fixed root), every URDF link stays reachable as a [`Frame`].
 //!

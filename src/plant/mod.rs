@@ -11,6 +11,7 @@ pub mod cylinders;
 pub mod env;
 mod loader;
 pub mod multibody;
+mod probes;
 pub mod world;
 
 pub use contact::{normal_force, switching, ContactSource};

@@ -1,5 +1,6 @@
 //! Run metrics (DESIGN.md §8), accumulated sample by sample (nothing buffered), the pass
 //! criteria, and the summary written to `summary.json`.
+pub mod figures;
 pub mod plot;
 
 use crate::Real;

@@ -3,6 +3,7 @@
 pub mod fixtures;
 pub mod run;
 pub mod setup;
+mod stages;
 
 pub use setup::{build, Built, SetupError};
 

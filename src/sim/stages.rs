@@ -1,0 +1,262 @@
+//! The loop's stages on one run's state: sense (encoders, F/T, strokes read the truth),
+//! control (one controller update), record (metrics and the trace row), health (the checks
+//! that stop a diverging run), and the final state the summary judges.
+use super::Built;
+use crate::control::Controller;
+use crate::model::Iso;
+use crate::report::{FinalState, Metrics, Sample};
+use crate::scenario::fault_bits;
+use crate::scene::constraint_frame;
+use crate::sensor::{Encoders, FtSensor, Measurements, StrokeSensors};
+use crate::trace::{Mode, Record, SourceRecord, Status, TraceWriter};
+use crate::Real;
+use nalgebra::{Rotation3, UnitQuaternion, Vector3};
+
+type V3 = Vector3<Real>;
+
+/// The state of one run's loop: sensors, controller, metrics and scratch, made once.
+pub(super) struct Loop<'a> {
+    pub(super) b: &'a mut Built,
+    pub(super) ctrl: Controller,
+    pub(super) ft: FtSensor,
+    pub(super) enc: Encoders,
+    pub(super) strokes: StrokeSensors,
+    pub(super) meas: Measurements,
+    pub(super) metrics: Metrics,
+    /// True joint state, true strokes, commanded efforts.
+    pub(super) q: Vec<Real>,
+    pub(super) qd: Vec<Real>,
+    pub(super) stroke_true: Vec<Real>,
+    pub(super) tau: Vec<Real>,
+    /// The sensor's URDF link (looked up once).
+    pub(super) sensor_link: usize,
+    pub(super) X_WT0: Iso,
+    /// Scratch of the trace row.
+    pub(super) sources: Vec<SourceRecord>,
+    pub(super) cylinders: Vec<(Real, Real)>,
+    pub(super) tips_W: Vec<V3>,
+    /// Free joints (checked for health; locked ones do not move).
+    pub(super) free: Vec<usize>,
+    pub(super) dt_ctrl: Real,
+}
+
+impl<'a> Loop<'a> {
+    pub(super) fn new(b: &'a mut Built) -> Loop<'a> {
+        let sc = &b.scenario;
+        let every = samples_every(b);
+        let setup = b.controller_setup();
+        let ctrl = Controller::new(b.controller_model.clone(), &sc.controller, setup);
+        let nq = b.nominal.nq();
+        let n_tips = b.plant.truth().n_tips();
+        let sensor_link = b.nominal.frames[b.sensor_frame].body_link(&b.nominal);
+        let free = (0..nq).filter(|k| !b.locked.contains(k)).collect();
+        Loop {
+            ft: FtSensor::new(&sc.sensor, &sc.faults, sc.seed),
+            enc: Encoders::new(&sc.encoder, &sc.faults, sc.seed, &b.locked),
+            strokes: StrokeSensors::new(&sc.stroke, sc.seed),
+            meas: Measurements::new(nq, n_tips),
+            metrics: Metrics::default(),
+            q: vec![0.0; nq],
+            qd: vec![0.0; nq],
+            stroke_true: vec![0.0; n_tips],
+            tau: vec![0.0; nq],
+            sensor_link,
+            X_WT0: b.plant.truth().segment_pose(),
+            sources: vec![SourceRecord::default(); 1 + n_tips],
+            cylinders: vec![(0.0, 0.0); n_tips],
+            tips_W: vec![V3::zeros(); n_tips],
+            free,
+            dt_ctrl: sc.sim.dt_s * every as Real,
+            ctrl,
+            b,
+        }
+    }
+
+    /// Sense: the encoders, the F/T sensor (the contact wrench about S, in S) and the stroke
+    /// sensors read the truth at time `t`.
+    pub(super) fn sense(&mut self, t: Real) -> Iso {
+        let truth = self.b.plant.truth();
+        truth.q_into(&mut self.q);
+        truth.qd_into(&mut self.qd);
+        let x_ws = truth.link_pose(self.sensor_link);
+        let (f_w, t_w) = truth.wrench_about(&x_ws.translation.vector);
+        for (a, s) in self.stroke_true.iter_mut().enumerate() {
+            *s = truth.stroke(a);
+        }
+        let m = &mut self.meas;
+        m.t = t;
+        self.enc.sample(t, &self.q, &self.qd, &mut m.q, &mut m.qd);
+        let r_ws = x_ws.rotation.to_rotation_matrix();
+        m.ft = self.ft.sample(t, &f_w, &t_w, &r_ws, self.dt_ctrl);
+        self.strokes.sample(&self.stroke_true, &mut m.strokes);
+        x_ws
+    }
+
+    /// Control: one controller update; its efforts become the command.
+    pub(super) fn control(&mut self) -> crate::control::ControlStatus {
+        let st = *self.ctrl.update(&self.meas);
+        self.tau.copy_from_slice(self.ctrl.tau());
+        st
+    }
+
+    /// Record: the metrics' sample (the reading in the true C frame, from the true tips) and
+    /// the trace row.
+    pub(super) fn record(
+        &mut self,
+        t: Real,
+        x_ws: &Iso,
+        st: &crate::control::ControlStatus,
+        trace: Option<&mut TraceWriter>,
+    ) -> crate::error::Result<()> {
+        let truth = self.b.plant.truth();
+        let t_end = self.b.scenario.sim.t_end_s;
+        let x_wt = truth.segment_pose();
+        for (a, p) in self.tips_W.iter_mut().enumerate() {
+            *p = truth.tip_position(a);
+        }
+        let (_, r_wc) = constraint_frame(&self.tips_W, &x_wt.translation.vector);
+        let ft = &self.meas.ft;
+        let r_ws = x_ws.rotation.to_rotation_matrix();
+        let fc = r_wc.transpose() * (r_ws * ft.force_S);
+        let tc = r_wc.transpose() * (r_ws * ft.torque_S);
+        let tip_f = (0..truth.n_tips())
+            .map(|a| truth.tip(a).force_W.norm())
+            .fold(0.0, Real::max);
+        let ring_f = truth.ring().force_W.norm();
+        let (fa, fg) = truth.face_metrics();
+        self.metrics.push(&Sample {
+            t,
+            t_end,
+            tip_force_n: tip_f,
+            ring_force_n: ring_f,
+            sensor_fy: if ft.valid { fc.y } else { Real::NAN },
+            sensor_tx: if ft.valid { tc.x } else { 0.0 },
+            s: &st.s,
+            cond: st.cond,
+            damped: st.damped,
+            saturated: st.saturated,
+            ft_held: st.ft_held,
+            ft_fallback: st.ft_fallback,
+            face_angle: fa,
+        });
+        let Some(w) = trace else {
+            return Ok(());
+        };
+        for (r, s) in self.sources.iter_mut().zip(truth.sources()) {
+            *r = SourceRecord {
+                force_W: s.force_W.into(),
+                point_W: s.point_W.into(),
+                penetration_m: s.penetration_m,
+            };
+        }
+        for (a, c) in self.cylinders.iter_mut().enumerate() {
+            *c = (truth.stroke(a), truth.cylinder_force(a));
+        }
+        let q_est =
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(st.R_WT));
+        let rv0 = self.X_WT0.rotation;
+        let pose6 = |p: &V3, r: &UnitQuaternion<Real>| {
+            let rv = (r * rv0.inverse()).scaled_axis();
+            [p.x, p.y, p.z, rv.x, rv.y, rv.z]
+        };
+        let status = Status {
+            cond: st.cond,
+            damped: st.damped,
+            saturated: st.saturated,
+            ft_held: st.ft_held,
+            face_angle_rad: fa,
+            face_gap_m: fg,
+            ft_fallback: st.ft_fallback,
+            faults: self.fault_bits(t),
+        };
+        w.write(&Record {
+            t,
+            mode: Mode::of(ring_f, tip_f),
+            q: &self.q,
+            qd: &self.qd,
+            tau: &self.tau,
+            seg: pose6(&x_wt.translation.vector, &x_wt.rotation),
+            est: pose6(&st.p_WT, &q_est),
+            sensor_C: st.wrench_C,
+            sources: &self.sources,
+            cylinders: &self.cylinders,
+            s: st.s,
+            a_C: st.a_C,
+            status,
+        })
+    }
+
+    /// The trace's `faults` column: which injected faults act at time `t`.
+    pub(super) fn fault_bits(&self, t: Real) -> u32 {
+        use fault_bits::*;
+        let f = &self.b.scenario.faults;
+        let n = self.b.plant.truth().n_tips();
+        let mut bits = 0;
+        for (on, bit) in [
+            (self.ft.dropout_active(t), FT_DROPOUT),
+            (self.meas.ft.saturated, FT_SATURATED),
+            (self.ft.bias_step_active(t), FT_BIAS_STEP),
+            ((0..n).any(|a| f.tip_retreat.acts_on(a, t)), TIP_RETREAT),
+            ((0..n).any(|a| f.tip_stuck.acts_on(a, t)), TIP_STUCK),
+            (self.enc.glitch_active(t), ENCODER_GLITCH),
+        ] {
+            if on {
+                bits |= bit;
+            }
+        }
+        bits
+    }
+
+    /// Health: a non-finite state or effort, or a runaway joint speed, stops the run.
+    pub(super) fn health(&self, t: Real) -> Option<String> {
+        let sim = &self.b.scenario.sim;
+        let name = |k: usize| &self.b.nominal.joints[k].name;
+        let (q, qd, tau) = (&self.q, &self.qd, &self.tau);
+        if let Some(&k) = (self.free.iter())
+            .find(|&&k| !q[k].is_finite() || !qd[k].is_finite() || !tau[k].is_finite())
+        {
+            return Some(format!(
+                "non-finite state or torque at joint {} (t = {t:.3} s)",
+                name(k)
+            ));
+        }
+        if let Some(&k) = self
+            .free
+            .iter()
+            .find(|&&k| qd[k].abs() > sim.max_joint_speed)
+        {
+            return Some(format!(
+                "runaway: |q̇| of joint {} = {:.3} > sim.max_joint_speed = {} (t = {t:.3} s)",
+                name(k),
+                qd[k],
+                sim.max_joint_speed
+            ));
+        }
+        None
+    }
+
+    /// The true final state: face angle and gap, and the in-plane errors of the truth and of
+    /// the estimate.
+    pub(super) fn final_state(&self) -> FinalState {
+        let truth = self.b.plant.truth();
+        let (fa, fg) = truth.face_metrics();
+        let n_r = truth.layout().ring.face_normal_W();
+        let p_d = self.X_WT0.translation.vector;
+        let inplane = |p: V3| {
+            let e = p - p_d;
+            (e - n_r * n_r.dot(&e)).norm()
+        };
+        FinalState {
+            face_angle_rad: fa,
+            face_gap_m: fg,
+            inplane_error_m: inplane(truth.segment_pose().translation.vector),
+            inplane_error_estimate_m: inplane(self.ctrl.status.p_WT),
+        }
+    }
+}
+
+/// Plant steps per controller sample.
+pub(super) fn samples_every(b: &Built) -> usize {
+    let s = &b.scenario;
+    (1.0 / (s.controller.rate_hz * s.sim.dt_s)).round().max(1.0) as usize
+}

@@ -1,0 +1,94 @@
+//! The layering of `src/` (issue 13): no module refers to a module above it. The layers are
+//! listed once, in `erector::LAYERS`; this test reads every source file's `crate::` paths
+//! (comments stripped) and fails on an upward one or on a cycle within a layer.
+use std::collections::{BTreeMap, BTreeSet};
+use std::path::Path;
+
+fn layer_of(m: &str) -> Option<usize> {
+    erector::LAYERS.iter().position(|l| l.contains(&m))
+}
+
+/// `crate::x` references of a source text, comments removed.
+fn refs(text: &str) -> BTreeSet<String> {
+    let mut out = BTreeSet::new();
+    for line in text.lines() {
+        let code = line.split("//").next().unwrap_or("");
+        let mut rest = code;
+        while let Some(i) = rest.find("crate::") {
+            let tail = &rest[i + 7..];
+            let name: String = tail
+                .chars()
+                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+                .collect();
+            if !name.is_empty() {
+                out.insert(name);
+            }
+            rest = &tail[..];
+        }
+    }
+    out
+}
+
+fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
+    for e in std::fs::read_dir(dir).unwrap() {
+        let p = e.unwrap().path();
+        if p.is_dir() {
+            files(&p, out);
+        } else if p.extension().is_some_and(|x| x == "rs") {
+            out.push(p);
+        }
+    }
+}
+
+/// The top-level module a source file belongs to (`src/plant/env.rs` -> `plant`).
+fn module_of(src: &Path, file: &Path) -> Option<String> {
+    let rel = file.strip_prefix(src).ok()?;
+    let first = rel
+        .components()
+        .next()?
+        .as_os_str()
+        .to_string_lossy()
+        .into_owned();
+    let m = first.trim_end_matches(".rs").to_string();
+    (m != "lib" && m != "main").then_some(m)
+}
+
+#[test]
+fn no_module_refers_to_a_module_above_it() {
+    let src = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/src"));
+    let mut all = Vec::new();
+    files(src, &mut all);
+    let mut edges: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
+    let mut bad = Vec::new();
+    for f in &all {
+        let Some(m) = module_of(src, f) else { continue };
+        let lm = layer_of(&m).unwrap_or_else(|| panic!("module {m} is in no layer of LAYERS"));
+        let text = std::fs::read_to_string(f).unwrap();
+        for r in refs(&text) {
+            if r == m || r == "Real" {
+                continue;
+            }
+            let Some(lr) = layer_of(&r) else { continue }; // an item of lib.rs
+            if lr > lm {
+                bad.push(format!(
+                    "{}: {m} (layer {lm}) uses {r} (layer {lr})",
+                    f.display()
+                ));
+            }
+            edges.entry(m.clone()).or_default().insert(r);
+        }
+    }
+    assert!(bad.is_empty(), "upward references:\n{}", bad.join("\n"));
+    // within a layer, references may go one way only
+    for (a, outs) in &edges {
+        for b in outs {
+            if edges.get(b).is_some_and(|o| o.contains(a)) {
+                panic!("{a} and {b} refer to each other");
+            }
+        }
+    }
+    // the test can fail: a reference from `trace` to `cli` would be upward
+    assert!(layer_of("cli") > layer_of("trace"));
+    assert!(refs("use crate::cli::x; // crate::sim").contains("cli"));
+    assert!(!refs("// crate::sim only in a comment").contains("sim"));
+}
