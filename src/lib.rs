@@ -1,5 +1,5 @@
 //! erector: co-simulation of a shield-TBM segment erector under hybrid
-//! position/force/impedance control (paper `000_9b82d8dfd12a1f67`, `docs/DESIGN.md`).
+//! position/force/impedance control (paper `000_9b82d8dfd12a1f67`; design notes in `docs/DESIGN.md`).
 //!
 //! Data flow, one direction: URDF + scenario -> [`model`] (what the controller believes) and
 //! [`plant`] (the rapier3d-f64 truth) -> [`sim`] loop (sense, control, record, step) ->

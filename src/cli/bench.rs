@@ -43,7 +43,7 @@ pub struct Bench {
     pub plant_step_engine: Stat,
     pub plant_step_analytic: Stat,
     /// The erector's multibody alone (no segment collider, ring or cylinders), at rest
-    /// without gravity: DESIGN §9's reference figure is of this kind.
+    /// without gravity: docs/DESIGN.md §9's reference figure is of this kind.
     pub plant_step_arm_only: Stat,
     pub loop_us_per_sim_ms_engine: f64,
     pub loop_us_per_sim_ms_analytic: f64,

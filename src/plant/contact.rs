@@ -1,5 +1,5 @@
 //! Contact between the segment and its environment (the ring face, the cylinder tips), in
-//! the two modes of DESIGN.md §5:
+//! the two modes of docs/DESIGN.md §5:
 //! - `analytic`: paper eq. (2)-(3) give each contact's normal force from parry point queries
 //!   (penetration, normal, point), applied as external forces on the segment (eq. 4-6
 //!   follow from the rigid body) and, reversed, on the tips;

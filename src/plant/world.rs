@@ -51,7 +51,7 @@ impl World {
         }
     }
 
-    /// The engine settings a scenario chooses (DESIGN.md §5; `scenario::Sim`): solver
+    /// The engine settings a scenario chooses (docs/DESIGN.md §5; `scenario::Sim`): solver
     /// iterations, allowed penetration, and the softness of contacts with fixed and with
     /// moving bodies.
     pub fn configure(&mut self, sim: &Sim) {

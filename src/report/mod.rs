@@ -1,4 +1,4 @@
-//! Run metrics (DESIGN.md §8), accumulated sample by sample (nothing buffered), the pass
+//! Run metrics (docs/DESIGN.md §8), accumulated sample by sample (nothing buffered), the pass
 //! criteria, and the summary written to `summary.json`.
 pub mod figures;
 pub mod plot;
@@ -17,7 +17,7 @@ pub mod criteria {
 }
 use serde::{Deserialize, Serialize};
 
-/// `summary.json`: DESIGN.md §8 keys, units in the names, plus a few more.
+/// `summary.json`: docs/DESIGN.md §8 keys, units in the names, plus a few more.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     pub scenario: String,
@@ -192,7 +192,7 @@ impl Metrics {
     }
 }
 
-/// Pass criteria of DESIGN.md §8 (paper §4's precision).
+/// Pass criteria of docs/DESIGN.md §8 (paper §4's precision).
 pub fn passes(stable: bool, face_angle: Real, face_gap: Real) -> bool {
     stable && face_angle < criteria::FACE_ANGLE_MAX_RAD && face_gap < criteria::FACE_GAP_MAX_M
 }

@@ -12,7 +12,7 @@ pub enum Law {
     Impedance,
 }
 
-/// The hybrid controller (paper §3); defaults are paper §3.7 and DESIGN.md §7.
+/// The hybrid controller (paper §3); defaults are paper §3.7 and docs/DESIGN.md §7.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Controller {

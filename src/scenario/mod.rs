@@ -2,7 +2,7 @@
 //! the case, validation, and `--set key.path=value` overrides.
 //!
 //! Units are in the key names (`_m`, `_s`, `_n`, `_rad`, `_deg`, `_hz`, ...). Frames as
-//! DESIGN.md §2: W tunnel frame, C constraint frame (x radial, y thrust, z = x × y).
+//! docs/DESIGN.md §2: W tunnel frame, C constraint frame (x radial, y thrust, z = x × y).
 mod controller;
 mod faults;
 mod load;

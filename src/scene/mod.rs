@@ -1,4 +1,4 @@
-//! Parametric geometry of the tunnel scene (paper §2.2-2.3, DESIGN.md §4), from the scenario:
+//! Parametric geometry of the tunnel scene (paper §2.2-2.3, docs/DESIGN.md §4), from the scenario:
 //! the segment (hollow-cylinder sector, paper Fig. 6) as a compound of convex pieces, the
 //! ring already built (8 fixed segments with joint gaps, misaligned), and the 16 thrust
 //! cylinders with the eq. (7)-(8) test of which tips can act on the segment.

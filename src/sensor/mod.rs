@@ -1,4 +1,4 @@
-//! What the controller may see (DESIGN.md §6): the 6-axis F/T sensor in S ([`ft`]), the
+//! What the controller may see (docs/DESIGN.md §6): the 6-axis F/T sensor in S ([`ft`]), the
 //! joint encoders ([`encoder`]), and each thrust cylinder's stroke sensor ([`stroke`]), from
 //! which the controller computes the tip positions with the cylinder geometry it was given.
 //! Noise, bias, low-pass, quantization and dropout are scenario options, all seeded.
