@@ -58,17 +58,15 @@ fn run(tag: &str, sets: &[&str]) -> Run {
     );
     let summary: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
-    let mut rdr = csv::Reader::from_path(out.join("trace.csv")).unwrap();
-    let header: Vec<String> = rdr.headers().unwrap().iter().map(String::from).collect();
-    let rows = rdr
-        .records()
+    // through the trace reader: the header must be the schema's, every cell a number
+    let trace = erector::trace::Trace::read(&out.join("trace.csv")).unwrap();
+    let rows = trace
+        .rows
+        .iter()
         .map(|r| {
-            let r = r.unwrap();
-            header
-                .iter()
-                .zip(r.iter())
+            (trace.header.iter().zip(r))
                 .filter(|(h, _)| h.as_str() != "mode")
-                .map(|(h, v)| (h.clone(), v.parse::<f64>().unwrap_or(f64::NAN)))
+                .map(|(h, v)| (h.clone(), *v))
                 .collect()
         })
         .collect();

@@ -86,20 +86,10 @@ fn decode(path: &Path) -> Content {
     c
 }
 
-/// Trace column `name` and the time column.
+/// Trace column `name` and the time column (through the trace reader).
 fn trace_column(dir: &Path, name: &str) -> (Vec<f64>, Vec<f64>) {
-    let text = std::fs::read_to_string(dir.join("trace.csv")).unwrap();
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap().split(',').collect();
-    let i = header.iter().position(|h| *h == name).unwrap();
-    let it = header.iter().position(|h| *h == "t_s").unwrap();
-    let (mut t, mut v) = (Vec::new(), Vec::new());
-    for l in lines {
-        let c: Vec<&str> = l.split(',').collect();
-        t.push(c[it].parse().unwrap());
-        v.push(c[i].parse().unwrap());
-    }
-    (t, v)
+    let tr = erector::trace::Trace::read(&dir.join("trace.csv")).unwrap();
+    (tr.times(), tr.column(name).unwrap())
 }
 
 fn ns(t: f64) -> i64 {
@@ -183,17 +173,9 @@ fn recording_holds_the_scene_the_curves_and_the_forces_of_the_trace() {
     }
     // the mode log: an entry at every change of the trace's mode (the tips bounce on impact:
     // free and tips alternate a few times before they hold), ending in ring
-    let text = std::fs::read_to_string(dir.join("trace.csv")).unwrap();
-    let mut lines = text.lines();
-    let im = lines
-        .next()
-        .unwrap()
-        .split(',')
-        .position(|h| h == "mode")
-        .unwrap();
+    let tr = erector::trace::Trace::read(&dir.join("trace.csv")).unwrap();
     let mut changes: Vec<String> = Vec::new();
-    for l in lines {
-        let m = l.split(',').nth(im).unwrap();
+    for m in tr.modes.iter().map(|m| m.as_str()) {
         if changes.last().map(|x| x.as_str()) != Some(m) {
             changes.push(m.to_string());
         }

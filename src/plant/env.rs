@@ -64,7 +64,7 @@ impl Environment {
         let segment_offset = mb.link_offsets[segment_link];
         let sector = Sector::from_segment(&sc.segment);
         let w = &mut mb.world;
-        let seg_col = ColliderBuilder::new(sector.compound(sc.segment.pieces))
+        let seg_col = ColliderBuilder::new(sector.trimesh(sc.segment.pieces))
             .position(segment_offset.into())
             .density(0.0)
             .friction(sc.analytic.friction)

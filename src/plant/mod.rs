@@ -217,6 +217,14 @@ impl Truth<'_> {
         (f, t)
     }
 
+    /// The in-plane offset of the leading face's centre (of the segment at pose `X_WT`) from
+    /// its slot on the ring face: radial and tangential, in the ring face's plane.
+    pub fn in_plane(&self, X_WT: &Iso) -> crate::scene::InPlane {
+        let l = self.layout();
+        let p = X_WT.transform_point(&Point3::from(l.sector.face_centre(l.sector.w / 2.0)));
+        l.ring.in_plane(&self.ring_pose(), &p.coords)
+    }
+
     /// Face angle and gap of the segment's leading face against the ring face: the angle
     /// between their normals, and the largest distance of the face's four corners from the
     /// ring-face plane.

@@ -33,7 +33,7 @@ pub(super) struct PlantJoint {
 
 /// The erector in rapier, with the world it lives in.
 pub struct Multibody {
-    pub(crate) world: World,
+    pub(super) world: World,
     /// Rapier body of every URDF link (description order; links merged into a body share
     /// its handle) and the link frame's placement in that body.
     pub link_bodies: Vec<RigidBodyHandle>,

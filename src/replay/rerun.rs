@@ -30,7 +30,7 @@ use std::path::Path;
 type V3 = Vector3<Real>;
 
 /// Force arrows: newtons per metre of arrow.
-pub const FORCE_N_PER_M: Real = super::stills::FORCE_N_PER_M;
+pub const FORCE_N_PER_M: Real = super::draw2d::FORCE_N_PER_M;
 /// Torque arrows: newton metres per metre of arrow.
 pub const TORQUE_NM_PER_M: Real = 1000.0;
 /// The timeline every entity is logged on.
@@ -302,7 +302,7 @@ fn log_sample(
         if tm >= 1.0 {
             format!(
                 "sensor τ {tm:.0} N m (τx {})",
-                super::stills::n0(s.sensor_C[3])
+                super::draw2d::n0(s.sensor_C[3])
             )
         } else {
             String::new()

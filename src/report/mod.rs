@@ -12,8 +12,11 @@ pub mod criteria {
     pub const FACE_ANGLE_MAX_RAD: Real = 0.005;
     /// Final face gap: largest distance of the leading face's corners from the ring face (m).
     pub const FACE_GAP_MAX_M: Real = 0.01;
+    /// Final in-plane offset of the leading face's centre from its slot (m), paper §4's
+    /// "position precision is 0.01 m".
+    pub const INPLANE_MAX_M: Real = 0.01;
     /// The criteria in words, for messages.
-    pub const TEXT: &str = "face angle < 0.005 rad, face gap < 0.01 m";
+    pub const TEXT: &str = "face angle < 0.005 rad, face gap < 0.01 m, in-plane offset < 0.01 m";
 }
 use serde::{Deserialize, Serialize};
 
@@ -32,6 +35,8 @@ pub struct Summary {
     pub torque_x_peak_nm: Option<Real>,
     pub face_angle_final_rad: Real,
     pub face_gap_final_m: Real,
+    /// The leading face centre's offset from its slot on the ring, in the ring face's plane
+    /// (norm of the radial and tangential parts below).
     pub inplane_error_final_m: Real,
     pub stable: bool,
     pub pass: bool,
@@ -53,8 +58,13 @@ pub struct Summary {
     pub damped_samples: usize,
     pub saturated_samples: usize,
     pub ft_held_samples: usize,
-    /// The controller estimate's in-plane error at the end (its own belief).
+    /// The same for the controller's estimate of the segment pose (its own belief).
     pub inplane_error_estimate_final_m: Real,
+    /// The in-plane offset's parts: along the slot's radial (C.x) and tangential (C.z) axes.
+    pub inplane_radial_final_m: Real,
+    pub inplane_tangential_final_m: Real,
+    pub inplane_estimate_radial_final_m: Real,
+    pub inplane_estimate_tangential_final_m: Real,
     pub complete: bool,
     /// When the controller fell back to position control on an F/T timeout, if it did.
     #[serde(default)]
@@ -192,9 +202,12 @@ impl Metrics {
     }
 }
 
-/// Pass criteria of docs/DESIGN.md §8 (paper §4's precision).
-pub fn passes(stable: bool, face_angle: Real, face_gap: Real) -> bool {
-    stable && face_angle < criteria::FACE_ANGLE_MAX_RAD && face_gap < criteria::FACE_GAP_MAX_M
+/// Pass criteria of docs/DESIGN.md §8 (paper §4's precision: 0.005 rad, 0.01 m).
+pub fn passes(stable: bool, face_angle: Real, face_gap: Real, inplane: Real) -> bool {
+    stable
+        && face_angle < criteria::FACE_ANGLE_MAX_RAD
+        && face_gap < criteria::FACE_GAP_MAX_M
+        && inplane < criteria::INPLANE_MAX_M
 }
 
 /// What a run knows about itself when it ends (besides its metrics).
@@ -216,8 +229,9 @@ pub struct RunInfo {
 pub struct FinalState {
     pub face_angle_rad: Real,
     pub face_gap_m: Real,
-    pub inplane_error_m: Real,
-    pub inplane_error_estimate_m: Real,
+    /// (radial, tangential) offsets of the truth and of the estimate (m).
+    pub inplane: (Real, Real),
+    pub inplane_estimate: (Real, Real),
 }
 
 impl Summary {
@@ -236,9 +250,14 @@ impl Summary {
             torque_x_peak_nm: m.torque_x_peak(),
             face_angle_final_rad: fin.face_angle_rad,
             face_gap_final_m: fin.face_gap_m,
-            inplane_error_final_m: fin.inplane_error_m,
+            inplane_error_final_m: fin.inplane.0.hypot(fin.inplane.1),
             stable: info.stable,
-            pass: passes(info.stable, fin.face_angle_rad, fin.face_gap_m) && info.complete,
+            pass: passes(
+                info.stable,
+                fin.face_angle_rad,
+                fin.face_gap_m,
+                fin.inplane.0.hypot(fin.inplane.1),
+            ) && info.complete,
             steps: info.steps,
             wall_s: info.wall_s,
             stop_reason: info.stop_reason,
@@ -251,7 +270,11 @@ impl Summary {
             damped_samples: m.damped,
             saturated_samples: m.saturated,
             ft_held_samples: m.ft_held,
-            inplane_error_estimate_final_m: fin.inplane_error_estimate_m,
+            inplane_error_estimate_final_m: fin.inplane_estimate.0.hypot(fin.inplane_estimate.1),
+            inplane_radial_final_m: fin.inplane.0,
+            inplane_tangential_final_m: fin.inplane.1,
+            inplane_estimate_radial_final_m: fin.inplane_estimate.0,
+            inplane_estimate_tangential_final_m: fin.inplane_estimate.1,
             complete: info.complete,
             t_ft_fallback_s: m.t_fallback,
         }

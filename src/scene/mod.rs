@@ -12,7 +12,7 @@ use crate::scenario::{Cylinders, Ring, Segment};
 use crate::Real;
 use nalgebra::{Matrix3, Point3, Translation3, UnitQuaternion, Vector3};
 use parry3d_f64::math::Vector as PVec;
-use parry3d_f64::shape::SharedShape;
+use parry3d_f64::shape::{Compound, CompoundFlags, SharedShape, TriMeshFlags};
 
 /// Direction of angle `theta` (rad) around the tunnel axis.
 pub fn around(theta: Real) -> Vector3<Real> {
@@ -71,8 +71,18 @@ impl Sector {
         (0..=pieces).map(move |i| -self.phi / 2.0 + self.phi * i as Real / pieces as Real)
     }
 
-    /// The sector as a compound of `pieces` convex hulls (8 vertices each), in T.
+    /// The sector as a compound of `pieces` convex hulls (8 vertices each), in T, its
+    /// internal faces (where neighbouring pieces meet) marked interior to the union
+    /// (parry's `CompoundFlags::FIX_INTERNAL_EDGES`): contact normals are clamped to the outer
+    /// surface, so a tip or the ring face crossing a cut between pieces sees the flat face,
+    /// not the piece's edge.
     pub fn compound(&self, pieces: usize) -> SharedShape {
+        self.compound_with(pieces, true)
+    }
+
+    /// As [`Sector::compound`]; `fix_internal_edges = false` is the plain compound (for the
+    /// discretization study: its contact depends on where the cuts fall).
+    pub fn compound_with(&self, pieces: usize, fix_internal_edges: bool) -> SharedShape {
         let th: Vec<Real> = self.piece_angles(pieces).collect();
         let parts = th
             .windows(2)
@@ -90,7 +100,53 @@ impl Sector {
                 (parry3d_f64::math::Pose::IDENTITY, hull)
             })
             .collect();
-        SharedShape::compound(parts)
+        let flags = if fix_internal_edges {
+            CompoundFlags::FIX_INTERNAL_EDGES
+        } else {
+            CompoundFlags::empty()
+        };
+        SharedShape::new(Compound::with_flags(parts, flags, None))
+    }
+
+    /// The sector's surface as a triangle mesh (`pieces` facets along each arc), outward
+    /// oriented, with parry's internal-edge fix (`TriMeshFlags::FIX_INTERNAL_EDGES`: contact
+    /// normals at the edges between coplanar triangles are those of the face, so a tip or
+    /// the ring crossing them sees one flat face), in T.
+    pub fn trimesh(&self, pieces: usize) -> SharedShape {
+        let th: Vec<Real> = self.piece_angles(pieces).collect();
+        let n = th.len();
+        let hw = self.w / 2.0;
+        // vertex (i, r, y): angle index i, r = 0 inner / 1 outer, y = 0 rear / 1 leading
+        let idx = |i: usize, r: usize, y: usize| (4 * i + 2 * r + y) as u32;
+        let mut v = Vec::with_capacity(4 * n);
+        for &t in &th {
+            for r in [self.r1, self.r2] {
+                for y in [-hw, hw] {
+                    let p = self.point(r, t, y);
+                    v.push(PVec::new(p.x, p.y, p.z));
+                }
+            }
+        }
+        let mut tri = Vec::new();
+        // a quad a-b-c-d listed clockwise seen from outside: two counter-clockwise triangles
+        let mut quad = |a: u32, b: u32, c: u32, d: u32| {
+            tri.push([a, c, b]);
+            tri.push([a, d, c]);
+        };
+        for i in 0..n - 1 {
+            let j = i + 1;
+            // outer (r2) and inner (r1) arcs, leading (+w/2) and rear (-w/2) faces
+            quad(idx(i, 1, 0), idx(j, 1, 0), idx(j, 1, 1), idx(i, 1, 1));
+            quad(idx(i, 0, 0), idx(i, 0, 1), idx(j, 0, 1), idx(j, 0, 0));
+            quad(idx(i, 0, 1), idx(i, 1, 1), idx(j, 1, 1), idx(j, 0, 1));
+            quad(idx(i, 0, 0), idx(j, 0, 0), idx(j, 1, 0), idx(i, 1, 0));
+        }
+        // the end caps
+        let (a, b) = (0, n - 1);
+        quad(idx(a, 0, 0), idx(a, 1, 0), idx(a, 1, 1), idx(a, 0, 1));
+        quad(idx(b, 0, 0), idx(b, 0, 1), idx(b, 1, 1), idx(b, 1, 0));
+        let flags = TriMeshFlags::ORIENTED | TriMeshFlags::FIX_INTERNAL_EDGES;
+        SharedShape::trimesh_with_flags(v, tri, flags).expect("a closed, oriented sector mesh")
     }
 
     /// The convex hull of the sector (`pieces` facets along the outer arc): exact on the
@@ -115,6 +171,12 @@ impl Sector {
     /// error of the compound, `r2 (1 - cos(φ / 2N))`.
     pub fn chord_error(&self, pieces: usize) -> Real {
         self.r2 * (1.0 - (self.phi / (2.0 * pieces as Real)).cos())
+    }
+
+    /// The reference point of the face at axial `y` (leading face: `+w/2`): on the centre
+    /// line at the mean radius, in T. The in-plane error is this point's offset from the slot.
+    pub fn face_centre(&self, y: Real) -> Vector3<Real> {
+        self.point((self.r1 + self.r2) / 2.0, 0.0, y)
     }
 
     /// Sample points of the face at axial `y` (leading face: `+w/2`), in T: at every piece
@@ -157,12 +219,42 @@ pub struct RingGeometry {
     pub X_WR: Iso,
     pub pieces: Vec<RingPiece>,
     pub sector: Sector,
+    /// The new segment's slot on the face, in R: its target point (the slot's centre line at
+    /// the mean radius, on the face) and its radial and tangential axes.
+    pub slot_R: Vector3<Real>,
+    pub slot_x_R: Vector3<Real>,
+    pub slot_z_R: Vector3<Real>,
+}
+
+/// A point's offset from the slot target in the ring face's plane (m).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct InPlane {
+    /// Along the slot's radial axis (C.x of the ring).
+    pub radial_m: Real,
+    /// Along the slot's tangential axis (C.z of the ring).
+    pub tangential_m: Real,
+}
+
+impl InPlane {
+    pub fn norm(&self) -> Real {
+        self.radial_m.hypot(self.tangential_m)
+    }
 }
 
 impl RingGeometry {
     /// Unit normal of the ring face in W, pointing into the ring (towards +y).
     pub fn face_normal_W(&self) -> Vector3<Real> {
         self.X_WR.rotation * Vector3::y()
+    }
+
+    /// The in-plane offset of the point `p_W` from the slot target, with the ring at `X_WR`
+    /// (its live pose: on its mount it moves along its normal only).
+    pub fn in_plane(&self, X_WR: &Iso, p_W: &Vector3<Real>) -> InPlane {
+        let d = X_WR.inverse_transform_point(&Point3::from(*p_W)).coords - self.slot_R;
+        InPlane {
+            radial_m: d.dot(&self.slot_x_R),
+            tangential_m: d.dot(&self.slot_z_R),
+        }
     }
 }
 
@@ -249,10 +341,16 @@ pub fn ring(ring: &Ring, seg: &Sector, pieces: usize, q0: Real, X_WT0: &Iso) -> 
         Translation3::new(0.0, shift, 0.0),
         UnitQuaternion::identity(),
     ) * x0;
+    // the slot in R: before the misalignment and the axial shift, R is W; the ring's own
+    // axis is offset by `radial_offset_m` from the segment's slot
+    let slot_x_R = cx;
     RingGeometry {
         X_WR,
         pieces: pieces_list,
         sector,
+        slot_R: cx * r_mean,
+        slot_x_R,
+        slot_z_R: slot_x_R.cross(&Vector3::y()),
     }
 }
 

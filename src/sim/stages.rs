@@ -235,22 +235,23 @@ impl<'a> Loop<'a> {
         None
     }
 
-    /// The true final state: face angle and gap, and the in-plane errors of the truth and of
-    /// the estimate.
+    /// The true final state: face angle and gap, and the in-plane offsets of the truth and
+    /// of the estimate.
     pub(super) fn final_state(&self) -> FinalState {
         let truth = self.b.plant.truth();
         let (fa, fg) = truth.face_metrics();
-        let n_r = truth.layout().ring.face_normal_W();
-        let p_d = self.X_WT0.translation.vector;
-        let inplane = |p: V3| {
-            let e = p - p_d;
-            (e - n_r * n_r.dot(&e)).norm()
-        };
+        let est = Iso::from_parts(
+            nalgebra::Translation3::from(self.ctrl.status.p_WT),
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
+                self.ctrl.status.R_WT,
+            )),
+        );
+        let (t, e) = (truth.in_plane(&truth.segment_pose()), truth.in_plane(&est));
         FinalState {
             face_angle_rad: fa,
             face_gap_m: fg,
-            inplane_error_m: inplane(truth.segment_pose().translation.vector),
-            inplane_error_estimate_m: inplane(self.ctrl.status.p_WT),
+            inplane: (t.radial_m, t.tangential_m),
+            inplane_estimate: (e.radial_m, e.tangential_m),
         }
     }
 }
