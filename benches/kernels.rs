@@ -23,8 +23,8 @@ fn kernels(c: &mut Criterion) {
     let mut d = DynData::new(&m);
     // a new state every call (q0 fixed), as in a run: see `bench_states`
     let (qs, qd) = (
-        erector::cli::bench::bench_states(),
-        erector::cli::bench::BENCH_QD,
+        erector::sim::fixtures::bench_states(),
+        erector::sim::fixtures::BENCH_QD,
     );
     let mut k = 0;
     let mut next = move || {
@@ -50,18 +50,20 @@ fn kernels(c: &mut Criterion) {
     c.bench_function("all model terms, one pass", |bch| {
         bch.iter(|| black_box(jacobian::all_terms(&m, &mut d, &next(), &qd, seg)[0]))
     });
-    let mut ctrl = Controller::new(m.clone(), &sc.controller, seg, b.sensor_frame);
-    let mut meas = erector::cli::bench::bench_measurements(&b, &erector::cli::bench::BENCH_Q, &qd);
+    let mut ctrl = Controller::new(m.clone(), &sc.controller, b.controller_setup());
+    let mut meas =
+        erector::sim::fixtures::bench_measurements(&b, &erector::sim::fixtures::BENCH_Q, &qd);
     c.bench_function("controller update", |bch| {
         bch.iter(|| {
             meas.q.copy_from_slice(&next());
-            black_box(ctrl.update(&meas).tau[1])
+            meas.ft.seq += 1; // a fresh reading each update, as from the sensor
+            ctrl.update(&meas);
+            black_box(ctrl.tau()[1])
         })
     });
     let mut bb = sim::build(&sc, &urdf).expect("build");
-    bb.plant.activate_limits(); // as every loop step does
     c.bench_function("bare engine step (rest, no contact)", |bch| {
-        bch.iter(|| bb.plant.world.step())
+        bch.iter(|| bb.plant.engine_step())
     });
 }
 

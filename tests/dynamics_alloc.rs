@@ -78,6 +78,7 @@ fn controller_update_does_not_allocate() {
     let setup = ControllerSetup {
         segment_frame: m.frame_id("segment").unwrap(),
         sensor_frame: m.frame_id("sensor").unwrap(),
+        sector: erector::scene::Sector::from_segment(&sc.segment),
         locked: vec![0],
         cylinders: CylinderGeometry {
             p0_W: vec![
@@ -94,6 +95,7 @@ fn controller_update_does_not_allocate() {
         torque_S: Vector3::new(50.0, 0.0, 0.0),
         valid: true,
         saturated: false,
+        seq: 1,
     };
     ctrl.update(&meas); // first update sets the desired pose
     let before = allocs();
@@ -103,6 +105,7 @@ fn controller_update_does_not_allocate() {
         meas.q[3] = 1e-4 * k as f64;
         meas.strokes[0] += 1e-5;
         meas.strokes[1] += 1e-5;
+        meas.ft.seq += 1;
         ctrl.update(&meas);
         acc += ctrl.tau()[3];
     }

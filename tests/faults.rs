@@ -319,3 +319,18 @@ fn damped_inverse_is_flagged() {
     assert!(r.rows.iter().all(|x| x["damped"] == 1.0));
     assert!(r.f("face_angle_final_rad").unwrap() < 0.005);
 }
+
+/// Issue 14, item 6: a constant bias with zero noise reads the same value every sample in
+/// free motion; the old value-based frozen test took that for a hung interface and fell
+/// back to position control at 0.05 s. The interface's sample counter advances, so nothing
+/// is held and the placement runs as without the bias.
+#[test]
+fn a_constant_bias_is_not_a_frozen_sensor() {
+    let r = run(
+        "const-bias",
+        &["sensor.bias_force_n=[117.7, 0.0, 0.0]", "sim.t_end_s=6"],
+    );
+    assert_eq!(r.summary["ft_held_samples"], 0, "{}", r.summary);
+    assert!(r.summary["t_ft_fallback_s"].is_null(), "{}", r.summary);
+    assert!(r.rows.iter().all(|row| row["ft_fallback"] == 0.0));
+}

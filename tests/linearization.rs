@@ -90,3 +90,44 @@ fn nominal_feedback_linearization_gives_the_commanded_acceleration() {
         a_cmd.norm()
     );
 }
+
+/// Which tips act is eq. (7)-(8) at every update, on the controller's own segment estimate
+/// and the tips its stroke sensors place: a tip off the segment's span does not steer C.
+/// (It was decided once from the start pose, for the plant and the controller alike.)
+#[test]
+fn the_constraint_frame_uses_the_tips_that_act_now() {
+    use erector::control::{ControllerSetup, CylinderGeometry};
+    use erector::scene::around;
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
+    let sc = load_scenario(path.as_ref(), &[]).unwrap();
+    let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
+    let b = sim::build(&sc, &urdf).unwrap();
+    let base = b.controller_setup();
+    let y = base.cylinders.p0_W[0].y;
+    let tip = |deg: f64| {
+        let mut p = around(deg.to_radians()) * 2.425;
+        p.y = y;
+        p
+    };
+    let mut q = vec![sc.robot.q0_rad];
+    q.extend_from_slice(&sc.robot.q_start);
+    for (third, acting) in [(33.75, 2), (18.0, 3)] {
+        let setup = ControllerSetup {
+            cylinders: CylinderGeometry {
+                p0_W: vec![tip(-11.25), tip(11.25), tip(third)],
+                axis_W: nalgebra::Vector3::y(),
+            },
+            ..base.clone()
+        };
+        let mut ctrl = Controller::new(b.nominal.clone(), &sc.controller, setup.clone());
+        let mut meas = Measurements::new(7, 3);
+        meas.q.copy_from_slice(&q);
+        let st = *ctrl.update(&meas);
+        assert_eq!(st.tips_acting, acting, "third tip at {third}°");
+        let want = setup.cylinders.p0_W[..acting]
+            .iter()
+            .fold(nalgebra::Vector3::zeros(), |s, p| s + p)
+            / acting as f64;
+        assert!((st.p_WC - want).norm() < 1e-12, "C at {} vs {want}", st.p_WC);
+    }
+}

@@ -62,6 +62,14 @@ pub const METRICS: &[&str] = &[
     "inplane_error_estimate_final_m",
     "selection_max_jump",
     "cond_max",
+    "tip_impact_peak_n",
+    "tip_impact_settle_s",
+    "tip_impact_impulse_n_s",
+    "force_y_final_std_n",
+    "ring_force_final_std_n",
+    "face_angle_max_after_flush_rad",
+    "t_ring_lost_s",
+    "speed_ratio_max",
     "steps",
 ];
 
@@ -85,6 +93,14 @@ pub fn metric_values(s: &Summary) -> Vec<Real> {
         s.inplane_error_estimate_final_m,
         s.selection_max_jump,
         s.cond_max,
+        o(s.tip_impact_peak_n),
+        o(s.tip_impact_settle_s),
+        o(s.tip_impact_impulse_n_s),
+        o(s.force_y_final_std_n),
+        o(s.ring_force_final_std_n),
+        o(s.face_angle_max_after_flush_rad),
+        o(s.t_ring_lost_s),
+        s.speed_ratio_max,
         s.steps as Real,
     ]
 }

@@ -9,6 +9,7 @@
 //! seed = 1
 //! runs_per_point = 1
 //! samples = 0                  # Latin hypercube samples (needed by `random` parameters)
+//! common_seeds = false         # true: repetition k of every point has the same seed
 //! [[param]]
 //! key = "ring.rot_x_rad"
 //! values = [0.0, 0.05, 0.1]
@@ -37,6 +38,11 @@ pub struct SweepFile {
     pub samples: usize,
     #[serde(default)]
     pub set: Vec<String>,
+    /// Common random numbers: repetition k of every point gets the same seed (the model
+    /// draw and the noise), so that points differ only by their parameters. Default: each
+    /// run its own seed.
+    #[serde(default)]
+    pub common_seeds: bool,
     pub param: Vec<Param>,
 }
 
@@ -207,7 +213,7 @@ pub fn jobs(path: &Path) -> anyhow::Result<(SweepFile, Points, PathBuf, Vec<supe
         for k in 0..sw.runs_per_point {
             let index = i * sw.runs_per_point + k;
             let mut s = sc.clone();
-            s.seed = super::run_seed(sw.seed, index);
+            s.seed = super::run_seed(sw.seed, if sw.common_seeds { k } else { index });
             jobs.push(super::Job {
                 index,
                 scenario: s,

@@ -110,6 +110,7 @@ fn kernels(b: &sim::Built, sc: &scenario::Scenario) -> Kernels {
     let mut meas = bench_measurements(b, &BENCH_Q, &qd);
     let ctrl_t = time_it(nb, per, || {
         meas.q.copy_from_slice(next());
+        meas.ft.seq += 1;
         ctrl.update(&meas);
         std::hint::black_box(ctrl.tau()[1]);
     });

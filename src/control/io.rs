@@ -26,6 +26,9 @@ pub struct ControlStatus {
     pub ft_held: bool,
     /// Whether the controller has fallen back to position control (F/T timeout).
     pub ft_fallback: bool,
+    /// The constraint frame's origin (W) and how many tips act (eq. 7-8) at this update.
+    pub p_WC: V3,
+    pub tips_acting: usize,
 }
 
 /// Where the acting thrust cylinders are: each tip (ball centre) at stroke 0 and the axis it
@@ -50,6 +53,8 @@ impl CylinderGeometry {
 pub struct ControllerSetup {
     pub segment_frame: usize,
     pub sensor_frame: usize,
+    /// The segment's section, for eq. (7)-(8): which tips act on it.
+    pub sector: crate::scene::Sector,
     /// Joints held during a placement (q0); the other six are the controller's.
     pub locked: Vec<usize>,
     pub cylinders: CylinderGeometry,

@@ -36,7 +36,7 @@ pub use selection::selection;
 use crate::dynamics::{jacobian, kinematics, DynData};
 use crate::model::RobotModel;
 use crate::scenario::{self, Law};
-use crate::scene::constraint_frame;
+use crate::scene::{constraint_frame, tip_can_act};
 use crate::sensor::Measurements;
 use crate::Real;
 use laws::AxisState;
@@ -47,13 +47,16 @@ use supervision::{ContactSupervisor, FtSupervisor, Release};
 
 type V3 = Vector3<Real>;
 
-/// The model's terms at one update, on the free joints.
+/// The model's terms at one update, on the free joints. `J`, `jdqd` and `twist` are those of
+/// the control point F (the segment frame T moved by `controller.control_point`).
 struct Terms {
     J: Matrix6<Real>,
     D: Matrix6<Real>,
     jdqd: Vector6<Real>,
     bias: [Real; 6],
     p_T: V3,
+    /// The control point F in W (T's origin, or the leading face's centre).
+    p_F: V3,
     q_T: UnitQuaternion<Real>,
     R_WT: Matrix3<Real>,
     p_S: V3,
@@ -90,6 +93,10 @@ pub struct Controller {
     contact: ContactSupervisor,
     dob: Option<DisturbanceObserver>,
     tips_W: Vec<V3>,
+    /// The control point F in T (zero: the segment's centre of gravity, as the paper).
+    control_offset_T: V3,
+    /// The tips acting at this sample (eq. 7-8), scratch.
+    acting_W: Vec<V3>,
     fric: Vec<Real>,
     tau: Vec<Real>,
     updates: u64,
@@ -123,6 +130,13 @@ impl Controller {
             contact: ContactSupervisor::default(),
             dob: (cfg.dob_hz > 0.0).then(|| DisturbanceObserver::new(cfg.dob_hz, cfg.rate_hz)),
             tips_W: vec![V3::zeros(); setup.cylinders.p0_W.len()],
+            control_offset_T: match cfg.control_point {
+                scenario::ControlPoint::Cog => V3::zeros(),
+                scenario::ControlPoint::LeadingFace => {
+                    setup.sector.face_centre(setup.sector.w / 2.0)
+                }
+            },
+            acting_W: Vec::with_capacity(setup.cylinders.p0_W.len()),
             fric: vec![0.0; n],
             tau: vec![0.0; n],
             updates: 0,
@@ -145,7 +159,7 @@ impl Controller {
     /// One controller update: the stages of the module header, in order.
     pub fn update(&mut self, m: &Measurements) -> &ControlStatus {
         let terms = self.model_terms(&m.q, &m.qd);
-        let (p_C, R_WC) = self.constraint_frame(&m.strokes, &terms.p_T);
+        let (p_C, R_WC) = self.constraint_frame(&m.strokes, &terms);
         let sensed = self.sense_wrench(m, &terms, &R_WC);
         let (hold_laws, gain) = self.supervise(&sensed, &terms);
         let s_y = gain * self.select(sensed.F_C[1]);
@@ -165,6 +179,8 @@ impl Controller {
             a_C: [a_C[0], a_C[1], a_C[2], a_C[3], a_C[4], a_C[5]],
             ft_held: sensed.held,
             ft_fallback: self.contact.fallback(),
+            p_WC: p_C,
+            tips_acting: self.acting_W.len(),
         };
         &self.status
     }
@@ -181,12 +197,24 @@ impl Controller {
         let x_wt = kinematics::frame_pose(&self.model, &self.data, seg);
         let x_ws = kinematics::frame_pose(&self.model, &self.data, self.setup.sensor_frame);
         let qd6 = Vector6::from_fn(|k, _| qd[f[k]]);
+        let (mut J, mut jdqd) = (J, jdqd);
+        let r = x_wt.rot * self.control_offset_T;
+        if self.control_offset_T != V3::zeros() {
+            // a point r from T: v_F = v_T + ω × r, a_F = a_T + α × r + ω × (ω × r)
+            let w = J.fixed_rows::<3>(3) * qd6;
+            let rx = r.cross_matrix();
+            let jv = J.fixed_rows::<3>(0) - rx * J.fixed_rows::<3>(3);
+            J.fixed_rows_mut::<3>(0).copy_from(&jv);
+            let a_lin = jdqd.fixed_rows::<3>(0) + jdqd.fixed_rows::<3>(3).cross(&r) + w.cross(&w.cross(&r));
+            jdqd.fixed_rows_mut::<3>(0).copy_from(&a_lin);
+        }
         Terms {
             J,
             D,
             jdqd,
             bias,
             p_T: x_wt.pos,
+            p_F: x_wt.pos + r,
             q_T: UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x_wt.rot)),
             R_WT: x_wt.rot,
             p_S: x_ws.pos,
@@ -195,17 +223,30 @@ impl Controller {
         }
     }
 
-    /// Stage 2a: C from the tips, which the strokes and the cylinder geometry give.
-    fn constraint_frame(&mut self, strokes: &[Real], p_T: &V3) -> (V3, Matrix3<Real>) {
+    /// Stage 2a: C from the tips that act (eq. 7-8 on the estimated segment pose), which the
+    /// strokes and the cylinder geometry place; from every tip if none does.
+    fn constraint_frame(&mut self, strokes: &[Real], x: &Terms) -> (V3, Matrix3<Real>) {
         self.setup.cylinders.tips_into(strokes, &mut self.tips_W);
-        constraint_frame(&self.tips_W, p_T)
+        self.acting_W.clear();
+        for p in &self.tips_W {
+            let p_T = x.R_WT.transpose() * (p - x.p_T);
+            if tip_can_act(&self.setup.sector, &p_T) {
+                self.acting_W.push(*p);
+            }
+        }
+        let tips = if self.acting_W.is_empty() {
+            &self.tips_W
+        } else {
+            &self.acting_W
+        };
+        constraint_frame(tips, &x.p_T)
     }
 
     /// Stage 2b: the supervised F/T reading, moved to T (W) and into C.
     fn sense_wrench(&mut self, m: &Measurements, x: &Terms, R_WC: &Matrix3<Real>) -> Sensed {
         let held = self.ft.check(&m.ft);
         let f_W = x.R_WS * self.ft.force_S;
-        let t_T = x.R_WS * self.ft.torque_S + (x.p_S - x.p_T).cross(&f_W);
+        let t_T = x.R_WS * self.ft.torque_S + (x.p_S - x.p_F).cross(&f_W);
         let rc = R_WC.transpose();
         let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_T).iter()).copied());
         Sensed {
@@ -230,12 +271,12 @@ impl Controller {
                 since: self.updates,
                 fallback,
             });
-            self.p_d = Some((x.p_T, x.q_T));
+            self.p_d = Some((x.p_F, x.q_T));
             for a in &mut self.axes {
                 a.pos_int = 0.0;
             }
         }
-        self.p_d.get_or_insert((x.p_T, x.q_T));
+        self.p_d.get_or_insert((x.p_F, x.q_T));
         let (gain, ended) = self.contact.gain(self.updates, self.dt, c);
         if ended {
             // a completed contact release: the selection starts afresh
@@ -276,7 +317,7 @@ impl Controller {
         };
         self.prev_c = Some(p_C);
         let (p_d, q_d) = self.p_d.expect("set by the supervision stage");
-        let e_p = rc * (p_d - x.p_T);
+        let e_p = rc * (p_d - x.p_F);
         let e_o = rc * laws::quat_err(&q_d, &x.q_T);
         let e = Vector6::new(e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z);
         let (v_T, w_T) = (x.twist.fixed_rows::<3>(0), x.twist.fixed_rows::<3>(3));

@@ -14,12 +14,12 @@ fn lasted(n: u64, dt: Real, span_s: Real) -> bool {
     n as Real * dt >= span_s - 1e-12
 }
 
-/// The F/T reading's supervision: a lost (NaN), frozen (bit-identical to the last reading
-/// and non-zero: a live sensor's noise and the contact's motion never repeat to the bit,
-/// while free motion reads exactly 0) or saturated reading is replaced by the last good one.
+/// The F/T reading's supervision: a lost (NaN or flagged invalid), frozen (its sample
+/// counter did not advance: a hung interface) or saturated reading is replaced by the last
+/// good one. A steady reading with an advancing counter is fresh, however constant.
 #[derive(Debug, Clone, Default)]
 pub struct FtSupervisor {
-    prev_raw: Option<(V3, V3)>,
+    prev_seq: Option<u64>,
     /// Suspect readings in a row.
     bad_run: u64,
     /// The last good reading (force, torque in S).
@@ -32,11 +32,8 @@ impl FtSupervisor {
     pub fn check(&mut self, r: &FtReading) -> bool {
         let (f, t) = (r.force_S, r.torque_S);
         let finite = f.iter().chain(t.iter()).all(|v| v.is_finite());
-        let frozen =
-            finite && self.prev_raw == Some((f, t)) && f.iter().chain(t.iter()).any(|v| *v != 0.0);
-        if finite {
-            self.prev_raw = Some((f, t));
-        }
+        let frozen = self.prev_seq == Some(r.seq);
+        self.prev_seq = Some(r.seq);
         let held = !r.valid || !finite || frozen || r.saturated;
         if held {
             self.bad_run += 1;
@@ -153,32 +150,30 @@ impl ContactSupervisor {
 mod tests {
     use super::*;
 
-    fn reading(f: [Real; 3]) -> FtReading {
+    fn reading(f: [Real; 3], seq: u64) -> FtReading {
         FtReading {
             force_S: V3::from(f),
             torque_S: V3::zeros(),
             valid: true,
             saturated: false,
+            seq,
         }
     }
 
-    /// A repeated non-zero reading is frozen, a repeated zero is not (free motion reads
-    /// exactly 0); a NaN is held; the timeout counts suspect readings in a row.
+    /// A reading whose counter did not advance is frozen, whatever its value; a steady
+    /// value with an advancing counter (a constant bias, zero noise) is fresh; a NaN is
+    /// held; the timeout counts suspect readings in a row.
     #[test]
     fn ft_supervisor_holds_frozen_and_lost_readings() {
         let mut s = FtSupervisor::default();
-        assert!(!s.check(&reading([0.0; 3])));
-        assert!(!s.check(&reading([0.0; 3])), "zero repeats in free motion");
-        assert!(!s.check(&reading([1.0, 2.0, 3.0])));
-        assert!(s.check(&reading([1.0, 2.0, 3.0])), "a frozen reading");
-        assert!(s.check(&reading([Real::NAN, 0.0, 0.0])));
-        assert_eq!(
-            s.force_S,
-            V3::new(1.0, 2.0, 3.0),
-            "the last good one is kept"
-        );
+        assert!(!s.check(&reading([0.0; 3], 1)));
+        assert!(!s.check(&reading([117.7, 0.0, 0.0], 2)));
+        assert!(!s.check(&reading([117.7, 0.0, 0.0], 3)), "a steady bias is fresh");
+        assert!(s.check(&reading([117.7, 0.0, 0.0], 3)), "a frozen reading");
+        assert!(s.check(&reading([Real::NAN, 0.0, 0.0], 4)));
+        assert_eq!(s.force_S, V3::new(117.7, 0.0, 0.0), "the last good one is kept");
         assert!(s.timed_out(0.001, 0.002) && !s.timed_out(0.001, 0.003));
-        assert!(!s.check(&reading([1.0, 2.0, 3.5])));
+        assert!(!s.check(&reading([1.0, 2.0, 3.5], 5)));
         assert!(!s.timed_out(0.001, 0.001));
     }
 

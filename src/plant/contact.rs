@@ -22,6 +22,21 @@ type V3 = Vector3<Real>;
 pub(super) fn v(x: &V3) -> Vector {
     Vector::new(x.x, x.y, x.z)
 }
+/// Rapier's friction tangent for a force direction (its `OrthonormalBasis::orthonormal_vector`,
+/// Frisvad/Pixar, branchless): rapier does not export it.
+trait RapierTangent {
+    fn any_orthonormal_vector_rapier(self) -> Vector;
+}
+
+impl RapierTangent for Vector {
+    fn any_orthonormal_vector_rapier(self) -> Vector {
+        let sign = Real::copysign(1.0, self.z);
+        let a = -1.0 / (sign + self.z);
+        let b = self.x * self.y * a;
+        Vector::new(b, sign + self.y * self.y * a, -self.y)
+    }
+}
+
 pub(super) fn n(x: Vector) -> V3 {
     V3::new(x.x, x.y, x.z)
 }
@@ -164,17 +179,25 @@ impl Environment {
                 {
                     continue;
                 }
-                // the normal points from collider 1 to collider 2; body 2 receives +n·impulse
-                let nrm = n(m.data.normal) * if seg_is_1 { -1.0 } else { 1.0 };
+                // rapier's force direction on body 1 is -normal (the normal points from
+                // collider 1 to collider 2); its friction basis is the Pixar orthonormal basis
+                // of that direction (`compute_tangent_contact_directions`), tangent impulses
+                // acting on body 1 too: the segment gets +, or - as body 2
+                let dir1 = -m.data.normal;
+                let t1 = n(dir1.any_orthonormal_vector_rapier());
+                let t2 = n(dir1).cross(&t1);
+                let sign = if seg_is_1 { 1.0 } else { -1.0 };
                 for sc in &m.data.solver_contacts {
                     let id = (sc.contact_id[0] & 0x7fff_ffff) as usize;
-                    let imp = m.points.get(id).map(|p| p.data.impulse).unwrap_or(0.0);
-                    if imp == 0.0 {
+                    let Some(pt) = m.points.get(id) else { continue };
+                    let (imp, ti) = (pt.data.impulse, pt.data.tangent_impulse);
+                    if imp == 0.0 && ti.x == 0.0 && ti.y == 0.0 {
                         continue;
                     }
                     let (p1, p2) = m.data.solver_contact_world_points(sc, &plant.world.bodies);
                     let p = (n(p1) + n(p2)) / 2.0;
-                    acc[src].add(p, nrm * (imp / dt), 0.0);
+                    let f = (n(dir1) * imp + t1 * ti.x + t2 * ti.y) * (sign / dt);
+                    acc[src].add(p, f, 0.0);
                 }
             }
         }

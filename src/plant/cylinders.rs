@@ -1,6 +1,6 @@
 //! The thrust cylinders (paper §2.3): dynamic tips on prismatic impulse joints with a
 //! force-limited position motor (the oil column and the relief valve), commanded along their
-//! schedule, and their own forces read back from the motor impulses.
+//! schedule, and their own forces measured from the tips' motion over each step.
 use super::env::Environment;
 use super::multibody::Multibody;
 use crate::scene::{self, Cylinder};
@@ -15,9 +15,11 @@ pub struct Tip {
     pub collider: ColliderHandle,
     /// The prismatic joint of an acting cylinder (idle ones are fixed bodies).
     pub joint: Option<ImpulseJointHandle>,
-    /// Motor target stroke (m) and the cylinder's own force (N, from the motor impulse).
+    /// Motor target stroke (m) and the cylinder's own force on its tip along its axis (N).
     pub stroke_cmd_m: Real,
     pub cylinder_force_n: Real,
+    /// The tip's axial velocity at the start of the step (m/s).
+    pub v_start: Real,
 }
 
 impl Environment {
@@ -59,6 +61,7 @@ impl Environment {
                 (sched.min(stroke + lead), v_cmd)
             };
             tip.stroke_cmd_m = cmd;
+            tip.v_start = plant.world.bodies[tip.body].linvel().y;
             if let Some(j) = tip.joint {
                 let joint = plant.world.impulse_joints.get_mut(j, false).unwrap();
                 joint.data.set_motor(
@@ -74,14 +77,16 @@ impl Environment {
 
     /// The cylinders' own forces (from the motor impulses of the last step).
     pub fn read_cylinders(&mut self, plant: &Multibody) {
-        let sub_dt =
-            plant.world.params.dt / plant.world.params.num_solver_iterations.max(1) as Real;
-        for k in &self.acting {
+        // Newton on the tip along its axis over the step: m Δv/dt = F_cyl + F_contact, the
+        // contact on the tip being minus the tip source's force on the segment. (Rapier's
+        // motor impulse is the last substep's and includes its warm start: it read -242.6 N
+        // against a 248.9 N push at 4 iterations.)
+        let dt = plant.world.params.dt;
+        let m = self.cyl.tip_mass_kg;
+        for (a, k) in self.acting.iter().enumerate() {
             let tip = &mut self.tips[*k];
-            if let Some(j) = tip.joint {
-                let jd = plant.world.impulse_joints.get(j).unwrap();
-                tip.cylinder_force_n = -jd.data.motors[JointAxis::LinX as usize].impulse / sub_dt;
-            }
+            let v = plant.world.bodies[tip.body].linvel().y;
+            tip.cylinder_force_n = m * (v - tip.v_start) / dt + self.sources[1 + a].force_W.y;
         }
     }
 }

@@ -7,7 +7,7 @@ use super::cylinders::Tip;
 use super::multibody::Multibody;
 use super::world::groups;
 use crate::model::Iso;
-use crate::scenario::{Analytic, ContactMode, Scenario};
+use crate::scenario::{Analytic, ContactMode, Scenario, SegmentCollider};
 use crate::scene::{Layout, Sector};
 use crate::Real;
 use nalgebra::Vector3;
@@ -64,7 +64,12 @@ impl Environment {
         let segment_offset = mb.link_offsets[segment_link];
         let sector = Sector::from_segment(&sc.segment);
         let w = &mut mb.world;
-        let seg_col = ColliderBuilder::new(sector.trimesh(sc.segment.pieces))
+        let shape = match sc.segment.collider {
+            SegmentCollider::Trimesh => sector.trimesh(sc.segment.pieces),
+            SegmentCollider::Compound => sector.compound_with(sc.segment.pieces, false),
+            SegmentCollider::CompoundFixedEdges => sector.compound_with(sc.segment.pieces, true),
+        };
+        let seg_col = ColliderBuilder::new(shape)
             .position(segment_offset.into())
             .density(0.0)
             .friction(sc.analytic.friction)
@@ -272,6 +277,7 @@ fn insert_tips(mb: &mut Multibody, sc: &Scenario, layout: &Layout) -> (Vec<Tip>,
             joint,
             stroke_cmd_m: 0.0,
             cylinder_force_n: 0.0,
+            v_start: 0.0,
         });
     }
     (tips, acting)

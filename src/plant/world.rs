@@ -56,6 +56,13 @@ impl World {
     /// moving bodies.
     pub fn configure(&mut self, sim: &Sim) {
         let p = &mut self.params;
+        // per-contact Coulomb friction, whose impulses the contact read-back turns into
+        // forces (rapier's default, one friction constraint a manifold plus a twist one,
+        // leaves no per-contact impulse to read)
+        p.friction_model = FrictionModel::Coulomb;
+        p.contact_recycling = sim.contact_recycling;
+        p.normalized_contact_recycle_distance = sim.contact_recycle_distance_m / p.length_unit;
+        p.contact_clustering = sim.contact_clustering;
         p.num_solver_iterations = sim.solver_iterations.max(1);
         p.normalized_allowed_linear_error = sim.allowed_penetration_m / p.length_unit;
         p.contact_softness = SpringCoefficients::new(

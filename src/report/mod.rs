@@ -16,7 +16,8 @@ pub mod criteria {
     /// "position precision is 0.01 m".
     pub const INPLANE_MAX_M: Real = 0.01;
     /// The criteria in words, for messages.
-    pub const TEXT: &str = "face angle < 0.005 rad, face gap < 0.01 m, in-plane offset < 0.01 m";
+    pub const TEXT: &str =
+        "face angle < 0.005 rad, face gap < 0.01 m, in-plane offset < 0.01 m, ring held";
 }
 use serde::{Deserialize, Serialize};
 
@@ -69,6 +70,33 @@ pub struct Summary {
     /// When the controller fell back to position control on an F/T timeout, if it did.
     #[serde(default)]
     pub t_ft_fallback_s: Option<Real>,
+    /// The largest joint speed over its URDF velocity limit during the run (the actuators
+    /// cannot exceed 1; a run past `sim.speed_limit_factor` stops as diverging).
+    #[serde(default)]
+    pub speed_ratio_max: Real,
+    /// Tip impact: the sensed C.y force's peak within 0.5 s of the first tip contact, and the
+    /// time from that contact until it stays within 10% of f_d (until ring contact).
+    #[serde(default)]
+    pub tip_impact_peak_n: Option<Real>,
+    #[serde(default)]
+    pub tip_impact_settle_s: Option<Real>,
+    /// ∫ sensed C.y force dt over the first 50 ms of tip contact (N s).
+    #[serde(default)]
+    pub tip_impact_impulse_n_s: Option<Real>,
+    /// Contact noise in the hold: standard deviation of the sensed C.y force and of the ring
+    /// force over the last second.
+    #[serde(default)]
+    pub force_y_final_std_n: Option<Real>,
+    #[serde(default)]
+    pub ring_force_final_std_n: Option<Real>,
+    /// The hold after flush: the largest face angle and gap, and when the ring was lost
+    /// (force under 1 N for 0.1 s), if it was (a lost ring fails the placement).
+    #[serde(default)]
+    pub face_angle_max_after_flush_rad: Option<Real>,
+    #[serde(default)]
+    pub face_gap_max_after_flush_m: Option<Real>,
+    #[serde(default)]
+    pub t_ring_lost_s: Option<Real>,
 }
 
 /// Streaming accumulator of the §8 metrics.
@@ -89,6 +117,24 @@ pub struct Metrics {
     pub saturated: usize,
     pub ft_held: usize,
     pub t_fallback: Option<Real>,
+    pub speed_ratio_max: Real,
+    /// Tip impact: peak sensed C.y force within 0.5 s of the first tip contact, and the last
+    /// time before ring contact the force was off `f_d` by more than 10%.
+    pub impact_peak: Option<Real>,
+    /// ∫ sensed C.y force dt over the first 50 ms of tip contact (N s): the momentum the
+    /// impact transfers, which does not depend on the contact stiffness that sets the peak.
+    pub impact_impulse: Option<Real>,
+    last_t: Option<Real>,
+    last_excursion: Option<Real>,
+    /// The last second: sensed C.y force and ring force spread (contact noise in the hold).
+    fy_final_w: Welford,
+    ring_final: Welford,
+    /// After flush: the largest face angle and gap, and when the ring was lost (its force
+    /// under 1 N for 0.1 s in a row), if it was.
+    pub face_angle_max_after_flush: Option<Real>,
+    pub face_gap_max_after_flush: Option<Real>,
+    pub t_ring_lost: Option<Real>,
+    ring_gone_since: Option<Real>,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -135,6 +181,11 @@ pub struct Sample<'a> {
     pub ft_fallback: bool,
     /// Truth: face angle to the ring (rad).
     pub face_angle: Real,
+    /// Truth: the largest joint speed over its URDF limit.
+    pub speed_ratio: Real,
+    /// Truth: face gap (m); the desired C.y force (N).
+    pub face_gap: Real,
+    pub f_d: Real,
 }
 
 impl Metrics {
@@ -180,6 +231,49 @@ impl Metrics {
         if s.ft_fallback && self.t_fallback.is_none() {
             self.t_fallback = Some(s.t);
         }
+        self.speed_ratio_max = self.speed_ratio_max.max(s.speed_ratio);
+        self.push_phases(s);
+    }
+
+    /// The tip impact, the last second's noise and the hold after flush.
+    fn push_phases(&mut self, s: &Sample) {
+        if let Some(tc) = self.t_cyl {
+            if s.t < tc + 0.5 && s.sensor_fy.is_finite() {
+                self.impact_peak = Some(self.impact_peak.map_or(s.sensor_fy, |p| p.max(s.sensor_fy)));
+            }
+            if s.t < tc + 0.05 && s.sensor_fy.is_finite() {
+                let dt = self.last_t.map_or(0.0, |p| s.t - p);
+                *self.impact_impulse.get_or_insert(0.0) += s.sensor_fy * dt;
+            }
+            let before_ring = self.t_ring.is_none_or(|tr| s.t < tr);
+            if before_ring && (s.sensor_fy - s.f_d).abs() > 0.1 * s.f_d.abs() {
+                self.last_excursion = Some(s.t);
+            }
+        }
+        if s.t > s.t_end - 1.0 {
+            self.fy_final_w.push(s.sensor_fy);
+            self.ring_final.push(s.ring_force_n);
+        }
+        self.last_t = Some(s.t);
+        if let Some(ta) = self.t_aligned {
+            let max = |m: &mut Option<Real>, v: Real| *m = Some(m.map_or(v, |p: Real| p.max(v)));
+            max(&mut self.face_angle_max_after_flush, s.face_angle);
+            max(&mut self.face_gap_max_after_flush, s.face_gap);
+            if s.ring_force_n < 1.0 && s.t > ta {
+                let since = *self.ring_gone_since.get_or_insert(s.t);
+                if s.t - since >= 0.1 - 1e-9 && self.t_ring_lost.is_none() {
+                    self.t_ring_lost = Some(since);
+                }
+            } else {
+                self.ring_gone_since = None;
+            }
+        }
+    }
+
+    /// Time from the first tip contact until the C.y force stayed within 10% of f_d.
+    pub fn impact_settle(&self) -> Option<Real> {
+        let tc = self.t_cyl?;
+        Some(self.last_excursion.map_or(0.0, |t| t - tc))
     }
 
     pub fn force_y_mean(&self) -> Option<Real> {
@@ -257,7 +351,8 @@ impl Summary {
                 fin.face_angle_rad,
                 fin.face_gap_m,
                 fin.inplane.0.hypot(fin.inplane.1),
-            ) && info.complete,
+            ) && info.complete
+                && m.t_ring_lost.is_none(),
             steps: info.steps,
             wall_s: info.wall_s,
             stop_reason: info.stop_reason,
@@ -277,6 +372,15 @@ impl Summary {
             inplane_estimate_tangential_final_m: fin.inplane_estimate.1,
             complete: info.complete,
             t_ft_fallback_s: m.t_fallback,
+            speed_ratio_max: m.speed_ratio_max,
+            tip_impact_peak_n: m.impact_peak,
+            tip_impact_settle_s: m.impact_settle(),
+            tip_impact_impulse_n_s: m.impact_impulse,
+            force_y_final_std_n: m.fy_final_w.std(),
+            ring_force_final_std_n: m.ring_final.std(),
+            face_angle_max_after_flush_rad: m.face_angle_max_after_flush,
+            face_gap_max_after_flush_m: m.face_gap_max_after_flush,
+            t_ring_lost_s: m.t_ring_lost,
         }
     }
 }

@@ -3,6 +3,20 @@
 use crate::Real;
 use serde::{Deserialize, Serialize};
 
+/// The point of the segment whose position the laws control (and about which the sensed
+/// torque is taken).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum ControlPoint {
+    /// The centre of gravity, the paper's body b4 frame.
+    #[default]
+    Cog,
+    /// The leading face's centre at the mean radius, where the segment meets the ring: a turn
+    /// about C.x to lie flush then leaves the face where it was (a remote centre of
+    /// compliance at the contact).
+    LeadingFace,
+}
+
 /// Which law drives a C axis.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case")]
@@ -19,6 +33,8 @@ pub struct Controller {
     pub rate_hz: Real,
     /// Law of each C axis: translations x, y, z and rotations rx, ry, rz.
     pub laws: Laws,
+    /// The controlled point of the segment (default `cog`, the paper's).
+    pub control_point: ControlPoint,
     /// Desired contact force on the segment along C.y (N) (what the sensor should read).
     pub f_d_n: Real,
     pub selection: Selection,
@@ -178,6 +194,7 @@ impl Default for Controller {
         Controller {
             rate_hz: 1000.0,
             laws: Laws::default(),
+            control_point: ControlPoint::Cog,
             f_d_n: 500.0,
             selection: Selection::default(),
             position: PositionGains::default(),

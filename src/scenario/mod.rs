@@ -114,8 +114,21 @@ pub struct Sim {
     /// Rapier's allowed penetration before it corrects positions (m); its default, 5 mm,
     /// is a visible face gap at the precision the paper asks (0.01 m).
     pub allowed_penetration_m: Real,
-    /// Health: stop if any |q̇| exceeds this (rad/s or m/s).
+    /// Health: stop if a joint's |q̇| exceeds `speed_limit_factor` times its URDF velocity
+    /// limit (a hydraulic axis cannot go faster: a run past it is diverging), or, for a joint
+    /// without a limit, `max_joint_speed` (rad/s or m/s).
+    pub speed_limit_factor: Real,
     pub max_joint_speed: Real,
+    /// Rapier's contact recycling (reuse a pair's manifold, its normal frozen, while the pair
+    /// moved less than 5 cm relative): off by default, since a slowly turning segment kept
+    /// the tips' contact normals of the moment they touched (see results/convergence/).
+    pub contact_recycling: bool,
+    /// The relative motion (m, translation plus rotation arc) below which a recycled pair
+    /// keeps its manifold (rapier's default 0.05).
+    pub contact_recycle_distance_m: Real,
+    /// Rapier's contact clustering (the manifolds of one contact plane merged into at most 4
+    /// solver points).
+    pub contact_clustering: bool,
 }
 
 impl Default for Sim {
@@ -129,7 +142,11 @@ impl Default for Sim {
             dynamic_contact_natural_frequency_hz: 300.0,
             dynamic_contact_damping_ratio: 1.0,
             allowed_penetration_m: 0.0005,
+            speed_limit_factor: 2.0,
             max_joint_speed: 5.0,
+            contact_recycling: false,
+            contact_recycle_distance_m: 0.05,
+            contact_clustering: true,
         }
     }
 }
@@ -184,8 +201,13 @@ pub struct Segment {
     pub r2_m: Real,
     pub phi_deg: Real,
     pub w_m: Real,
-    /// Convex pieces along the arc of the collider compound.
+    /// Facets along the arcs of the collider (triangle mesh or compound pieces).
     pub pieces: usize,
+    /// The collider: `trimesh` (default: a closed triangle mesh with parry's internal-edge
+    /// fix), `compound` (convex pieces, the former collider: its contact depends on where
+    /// the cuts fall) or `compound_fixed_edges` (parry's compound internal-edge flags),
+    /// the latter two kept for the convergence study.
+    pub collider: SegmentCollider,
     /// Mass (kg); its inertia follows from the sector geometry (uniform density).
     pub mass_kg: Real,
 }
@@ -198,9 +220,20 @@ impl Default for Segment {
             phi_deg: 44.0,
             w_m: 1.0,
             pieces: 24,
+            collider: SegmentCollider::Trimesh,
             mass_kg: 1200.0,
         }
     }
+}
+
+/// How the segment's collider is built (see `Segment::collider`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum SegmentCollider {
+    #[default]
+    Trimesh,
+    Compound,
+    CompoundFixedEdges,
 }
 
 /// The ring already built: `count` segments with joint gaps.
@@ -276,6 +309,9 @@ pub struct Cylinders {
     /// Oil-column stiffness (N/m) and the valve's damping (N s/m).
     pub stiffness_n_m: Real,
     pub damping_n_s_m: Real,
+    /// Cylinders whose tips lie within this distance of the segment's outline (m) are built
+    /// movable and extend with the schedule; the others stay retracted.
+    pub reach_margin_m: Real,
 }
 
 impl Default for Cylinders {
@@ -294,6 +330,7 @@ impl Default for Cylinders {
             force_limit_n: 700.0,
             stiffness_n_m: 2.0e7,
             damping_n_s_m: 2.0e4,
+            reach_margin_m: 0.1,
         }
     }
 }

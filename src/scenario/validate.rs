@@ -7,10 +7,11 @@ use std::path::Path;
 /// Checks values that must be positive, ordered or finite.
 pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
-    let positive: [(&str, f64); 16] = [
+    let positive: [(&str, f64); 17] = [
         ("sim.dt_s", sc.sim.dt_s),
         ("sim.t_end_s", sc.sim.t_end_s),
         ("sim.max_joint_speed", sc.sim.max_joint_speed),
+        ("sim.speed_limit_factor", sc.sim.speed_limit_factor),
         (
             "sim.contact_natural_frequency_hz",
             sc.sim.contact_natural_frequency_hz,
@@ -35,7 +36,7 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     }
     // physical ranges: beyond them the geometry degenerates in floating point (found by
     // tests/fuzz_inputs.rs: w_m = 1e308 made an empty convex hull)
-    let bounded: [(&str, f64, f64); 12] = [
+    let bounded: [(&str, f64, f64); 13] = [
         ("segment.r1_m", sc.segment.r1_m, 100.0),
         ("segment.r2_m", sc.segment.r2_m, 100.0),
         ("segment.w_m", sc.segment.w_m, 100.0),
@@ -46,6 +47,7 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
         ("cylinders.tip_mass_kg", sc.cylinders.tip_mass_kg, 1e5),
         ("cylinders.start_gap_m", sc.cylinders.start_gap_m, 100.0),
         ("cylinders.stroke_m", sc.cylinders.stroke_m, 100.0),
+        ("cylinders.reach_margin_m", sc.cylinders.reach_margin_m, 10.0),
         ("sim.t_end_s", sc.sim.t_end_s, 1e6),
         ("sim.dt_s", sc.sim.dt_s, 1.0),
     ];

@@ -71,17 +71,11 @@ impl Sector {
         (0..=pieces).map(move |i| -self.phi / 2.0 + self.phi * i as Real / pieces as Real)
     }
 
-    /// The sector as a compound of `pieces` convex hulls (8 vertices each), in T, its
-    /// internal faces (where neighbouring pieces meet) marked interior to the union
-    /// (parry's `CompoundFlags::FIX_INTERNAL_EDGES`): contact normals are clamped to the outer
-    /// surface, so a tip or the ring face crossing a cut between pieces sees the flat face,
-    /// not the piece's edge.
-    pub fn compound(&self, pieces: usize) -> SharedShape {
-        self.compound_with(pieces, true)
-    }
-
-    /// As [`Sector::compound`]; `fix_internal_edges = false` is the plain compound (for the
-    /// discretization study: its contact depends on where the cuts fall).
+    /// The sector as a compound of `pieces` convex hulls (8 vertices each), in T; with
+    /// `fix_internal_edges`, parry's `CompoundFlags::FIX_INTERNAL_EDGES` marks the faces where
+    /// neighbours meet as interior. Not the plant's collider any more (the triangle mesh is):
+    /// the plain compound's contact depends on where the cuts fall, and with the flags the
+    /// first corner contact against the tilted ring was lost (results/convergence/).
     pub fn compound_with(&self, pieces: usize, fix_internal_edges: bool) -> SharedShape {
         let th: Vec<Real> = self.piece_angles(pieces).collect();
         let parts = th
@@ -195,11 +189,19 @@ impl Sector {
 /// act on the segment? It must lie between `r1` and `r2` and inside the span `phi`
 /// (boundaries included); its axial position does not matter.
 pub fn tip_can_act(sector: &Sector, p_T: &Vector3<Real>) -> bool {
+    tip_within(sector, p_T, 0.0)
+}
+
+/// Whether a tip at `p_T` lies within `margin` (m, radially and along the arc) of the
+/// sector's outline in its face plane: eq. (7)-(8) widened.
+pub fn tip_within(sector: &Sector, p_T: &Vector3<Real>, margin: Real) -> bool {
     let (x, z) = (p_T.x + sector.x_c(), p_T.z);
     let r = x.hypot(z);
     let theta = z.atan2(x);
-    let eps = 1e-12;
-    r >= sector.r1 - eps && r <= sector.r2 + eps && theta.abs() <= sector.phi / 2.0 + eps
+    let eps = 1e-12 + margin;
+    r >= sector.r1 - eps
+        && r <= sector.r2 + eps
+        && theta.abs() * r <= (sector.phi / 2.0) * r + eps
 }
 
 /// One fixed segment of the ring, in the ring frame R (face at y_R = 0).
@@ -362,7 +364,9 @@ pub struct Cylinder {
     pub angle: Real,
     /// Tip (ball centre) position at stroke 0, in W.
     pub p0_W: Vector3<Real>,
-    /// Whether eq. (7)-(8) let it act on the segment at the start pose.
+    /// Whether its tip can reach the segment: within `cylinders.reach_margin_m` of the
+    /// segment's outline at the start pose (such cylinders are built movable and extend on
+    /// the schedule; which of them act at a sample is eq. (7)-(8) then).
     pub acts: bool,
 }
 
@@ -386,7 +390,7 @@ pub fn cylinders(
                 index: k,
                 angle,
                 p0_W: p,
-                acts: tip_can_act(sector, &p_T),
+                acts: tip_within(sector, &p_T, c.reach_margin_m),
             }
         })
         .collect()
@@ -402,7 +406,7 @@ pub struct Layout {
     /// The segment frame T at t = 0 (W).
     pub X_WT0: Iso,
     pub ring: RingGeometry,
-    /// Every thrust cylinder; those that act on the segment have `acts`.
+    /// Every thrust cylinder; those that can reach the segment have `acts`.
     pub cylinders: Vec<Cylinder>,
 }
 
@@ -422,7 +426,7 @@ impl Layout {
         }
     }
 
-    /// The cylinders that act on the segment, in order (the trace's `tip0`, `tip1`, ...).
+    /// The cylinders that can reach the segment, in order (the trace's `tip0`, `tip1`, ...).
     pub fn acting(&self) -> impl Iterator<Item = &Cylinder> {
         self.cylinders.iter().filter(|c| c.acts)
     }

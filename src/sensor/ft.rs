@@ -17,6 +17,10 @@ pub struct FtReading {
     pub valid: bool,
     /// Some axis was clipped at the measuring range.
     pub saturated: bool,
+    /// The interface's sample counter (as EtherCAT F/T interfaces report one): it advances
+    /// with every fresh conversion; a hung interface repeats its last reading, counter
+    /// included, which is how the controller tells a frozen reading from a steady one.
+    pub seq: u64,
 }
 
 impl FtReading {
@@ -27,6 +31,7 @@ impl FtReading {
             torque_S: V3::zeros(),
             valid: true,
             saturated: false,
+            seq: 0,
         }
     }
 }
@@ -43,6 +48,7 @@ pub struct FtSensor {
     rng: ChaCha8Rng,
     filt: Option<(V3, V3)>,
     last: Option<FtReading>,
+    seq: u64,
 }
 
 impl FtSensor {
@@ -56,6 +62,7 @@ impl FtSensor {
             rng: ChaCha8Rng::seed_from_u64(seed ^ 0x5345_4e53_4f52),
             filt: None,
             last: None,
+            seq: 0,
         }
     }
 
@@ -118,6 +125,7 @@ impl FtSensor {
                 return last;
             }
         }
+        self.seq += 1;
         if lost || self.dropout_active(t_s) {
             let nan = V3::repeat(Real::NAN);
             return FtReading {
@@ -125,6 +133,7 @@ impl FtSensor {
                 torque_S: nan,
                 valid: false,
                 saturated: false,
+                seq: self.seq,
             };
         }
         let r = FtReading {
@@ -132,6 +141,7 @@ impl FtSensor {
             torque_S: t,
             valid: true,
             saturated,
+            seq: self.seq,
         };
         self.last = Some(r);
         r

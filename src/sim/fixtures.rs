@@ -69,6 +69,7 @@ pub fn bench_measurements(b: &Built, q: &[f64], qd: &[f64]) -> Measurements {
             torque_S: nalgebra::Vector3::new(800.0, 0.0, 0.0),
             valid: true,
             saturated: false,
+            seq: 1,
         },
         strokes: (0..truth.n_tips()).map(|a| truth.stroke(a)).collect(),
     }

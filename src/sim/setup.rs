@@ -167,6 +167,7 @@ impl Built {
         ControllerSetup {
             segment_frame: self.segment_frame,
             sensor_frame: self.sensor_frame,
+            sector: layout.sector,
             locked: self.locked.clone(),
             cylinders: CylinderGeometry {
                 p0_W: layout.acting().map(|c| c.p0_W).collect(),

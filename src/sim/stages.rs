@@ -138,6 +138,9 @@ impl<'a> Loop<'a> {
             ft_held: st.ft_held,
             ft_fallback: st.ft_fallback,
             face_angle: fa,
+            speed_ratio: self.speed_ratio(),
+            face_gap: fg,
+            f_d: self.b.scenario.controller.f_d_n,
         });
         let Some(w) = trace else {
             return Ok(());
@@ -184,6 +187,15 @@ impl<'a> Loop<'a> {
             a_C: st.a_C,
             status,
         })
+    }
+
+    /// The largest |q̇| / URDF velocity limit over the free joints (0 without limits).
+    fn speed_ratio(&self) -> Real {
+        let j = &self.b.nominal.joints;
+        (self.free.iter())
+            .filter(|&&k| j[k].velocity.is_finite())
+            .map(|&k| self.qd[k].abs() / j[k].velocity)
+            .fold(0.0, Real::max)
     }
 
     /// The trace's `faults` column: which injected faults act at time `t`.

@@ -1,0 +1,88 @@
+//! What the engine reports, read back correctly (issue 14, item 6): the cylinders' own
+//! force at any solver iteration count, friction in the contact wrench, the tips that act
+//! decided at every sample, and joint speeds judged against the URDF's limits.
+use erector::scenario::load_scenario;
+use erector::sim::{self, run::Runner};
+
+fn paper(sets: &[&str]) -> erector::sim::Built {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let sc = load_scenario(path.as_ref(), &sets).unwrap();
+    let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
+    sim::build(&sc, &urdf).unwrap()
+}
+
+/// While the tips push the segment alone (6-7 s), each cylinder's force equals its tip's
+/// contact force on the segment (a 20 kg tip barely accelerates). The motor-impulse read
+/// gave -242.6 N against +248.9 N at 4 iterations; now within 1 N at 1, 2 and 4 (the tip's
+/// own inertia at the schedule's constant speed is below 0.1 N).
+#[test]
+fn cylinder_force_equals_the_tip_force_at_any_iteration_count() {
+    for it in [1, 2, 4] {
+        let mut b = paper(&[&format!("sim.solver_iterations={it}"), "sim.t_end_s=7"]);
+        let mut r = Runner::new(&mut b);
+        let mut worst: f64 = 0.0;
+        while r.advance(None, &mut |_| {}).unwrap() {
+            let t = r.t();
+            if t > 6.0 {
+                let tr = r.plant().truth();
+                for a in 0..tr.n_tips() {
+                    let (c, f) = (tr.cylinder_force(a), tr.tip(a).force_W.y);
+                    assert!(c > 100.0, "{it} iterations: cylinder force {c} at {t}");
+                    worst = worst.max((c - f).abs());
+                }
+            }
+        }
+        assert!(worst < 1.0, "{it} iterations: cylinder vs tip force off by {worst} N");
+    }
+}
+
+/// With Coulomb friction μ = 0.3 on the colliders, the ring's force on the turning segment
+/// has a tangential part (it slides at about 0.017 rad/s): it must reach the contact
+/// wrench. Read from the normal impulses alone it was zero.
+#[test]
+fn friction_reaches_the_contact_wrench() {
+    let mut out = vec![];
+    for mu in [0.0, 0.3] {
+        let mut b = paper(&[&format!("analytic.friction={mu}"), "sim.t_end_s=10"]);
+        let n_r = b.plant.truth().layout().ring.face_normal_W();
+        let mut r = Runner::new(&mut b);
+        let mut ratio: f64 = 0.0;
+        while r.advance(None, &mut |_| {}).unwrap() {
+            if (8.5..9.5).contains(&r.t()) {
+                let f = r.plant().truth().ring().force_W;
+                let normal = f.dot(&n_r);
+                let tangential = (f - n_r * normal).norm();
+                ratio = ratio.max(tangential / normal.abs().max(1.0));
+            }
+        }
+        out.push(ratio);
+    }
+    // frictionless: only round-off of the face normal (measured below 1e-6)
+    assert!(out[0] < 0.01, "μ = 0: tangential/normal {}", out[0]);
+    // sliding at μ = 0.3: the friction bound, reached while the face turns
+    assert!(
+        (0.2..=0.31).contains(&out[1]),
+        "μ = 0.3: tangential/normal {}",
+        out[1]
+    );
+}
+
+/// The paper run's joint speeds stay below their URDF limits (0.2-0.3 rad/s or m/s; the
+/// slide peaks at 0.13 m/s against 0.2 at the tip impact), so `stable` means within what the
+/// hydraulics can do; a run past twice a limit stops as diverging, with the limit named.
+#[test]
+fn joint_speeds_are_judged_against_the_urdf_limits() {
+    let mut b = paper(&["sim.t_end_s=9"]);
+    let s = sim::run::run(&mut b, None, |_| {}).unwrap().summary;
+    assert!(
+        s.speed_ratio_max > 0.3 && s.speed_ratio_max < 1.0,
+        "{}",
+        s.speed_ratio_max
+    );
+    let mut b = paper(&["controller.force.p_f=20", "sim.t_end_s=7"]);
+    let s = sim::run::run(&mut b, None, |_| {}).unwrap().summary;
+    assert!(!s.stable);
+    let why = s.stop_reason.unwrap();
+    assert!(why.contains("URDF limit"), "{why}");
+}
