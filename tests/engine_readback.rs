@@ -33,7 +33,10 @@ fn cylinder_force_equals_the_tip_force_at_any_iteration_count() {
                 }
             }
         }
-        assert!(worst < 1.0, "{it} iterations: cylinder vs tip force off by {worst} N");
+        assert!(
+            worst < 1.0,
+            "{it} iterations: cylinder vs tip force off by {worst} N"
+        );
     }
 }
 
@@ -58,8 +61,10 @@ fn friction_reaches_the_contact_wrench() {
         }
         out.push(ratio);
     }
-    // frictionless: only round-off of the face normal (measured below 1e-6)
-    assert!(out[0] < 0.01, "μ = 0: tangential/normal {}", out[0]);
+    // frictionless: parry's spatial coherence lets a contact normal lag the turning segment
+    // by up to 1° (0.0175) before it recomputes the manifold (sim.contact_coherence): that
+    // much, and no more, may look tangential
+    assert!(out[0] < 0.02, "μ = 0: tangential/normal {}", out[0]);
     // sliding at μ = 0.3: the friction bound, reached while the face turns
     assert!(
         (0.2..=0.31).contains(&out[1]),

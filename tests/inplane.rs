@@ -2,6 +2,7 @@
 //! leading face's centre rebuilt from the last row's `seg_*` columns (position of T and the
 //! rotation vector of R_WT(t) R_WT(0)ᵀ) and the sector's geometry, its offset from the slot
 //! measured along W (the crown slot: radial = W.z, tangential = -W.x).
+#![allow(non_snake_case)]
 mod common;
 
 use erector::trace::Trace;
@@ -32,7 +33,10 @@ fn inplane_metric_equals_the_trace_reconstruction() {
     let rv = Vector3::new(last[c.seg[3]], last[c.seg[4]], last[c.seg[5]]);
     // T at the crown start: x radial (W.z), y axial (W.y), z = x × y = -W.x
     let R0 = nalgebra::Matrix3::from_columns(&[Vector3::z(), Vector3::y(), -Vector3::x()]);
-    let R = UnitQuaternion::from_scaled_axis(rv).to_rotation_matrix().matrix() * R0;
+    let R = UnitQuaternion::from_scaled_axis(rv)
+        .to_rotation_matrix()
+        .matrix()
+        * R0;
     // the paper's sector: r1 2.35, r2 2.5, 44°, w 1 m; COG at x_c from the tunnel axis
     let (r1, r2, phi, w): (f64, f64, f64, f64) = (2.35, 2.5, 44f64.to_radians(), 1.0);
     let h = phi / 2.0;

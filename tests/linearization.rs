@@ -22,11 +22,20 @@ fn a_world(a_C: &[f64; 6], R_WC: &Matrix3<f64>) -> Vector6<f64> {
 #[test]
 fn nominal_feedback_linearization_gives_the_commanded_acceleration() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
+    for point in ["cog", "leading_face"] {
+        one_step_check(path, point);
+    }
+}
+
+/// One case: with `controller.control_point = point`, the commanded acceleration is that of
+/// the control point F, `a_F = a_T + α × r + ω × (ω × r)` (at rest, `ω = 0`).
+fn one_step_check(path: &str, point: &str) {
     let sc = load_scenario(
         path.as_ref(),
         &[
             "model_error.enabled=false".into(),
             "controller.dob_hz=0".into(),
+            format!("controller.control_point=\"{point}\""),
         ],
     )
     .unwrap();
@@ -64,12 +73,28 @@ fn nominal_feedback_linearization_gives_the_commanded_acceleration() {
     let qdd = d6.lu().solve(&rhs).unwrap();
     let j = jacobian::frame_jacobian(&m, &mut d, &meas.q, seg).clone();
     let j6: DMatrix<f64> = j.view((0, 1), (6, 6)).into_owned();
-    let a_model = &j6 * &qdd;
+    // from the segment frame T to the control point F (at rest: a_F = a_T + α × r)
+    let x_wt = erector::dynamics::kinematics::frame_pose(&m, &d, seg);
+    let r = if point == "cog" {
+        nalgebra::Vector3::zeros()
+    } else {
+        let s = &setup.sector;
+        x_wt.rot * s.face_centre(s.w / 2.0)
+    };
+    let to_f = |a: DVector<f64>| {
+        let (l, o) = (
+            a.fixed_rows::<3>(0).into_owned(),
+            a.fixed_rows::<3>(3).into_owned(),
+        );
+        let l = l + o.cross(&r);
+        DVector::from_column_slice(&[l.x, l.y, l.z, o.x, o.y, o.z])
+    };
+    let a_model = to_f(&j6 * &qdd);
     let err =
         (a_model.clone() - DVector::from_column_slice(a_cmd.as_slice())).norm() / a_cmd.norm();
     // round-off of the 6x6 solves and the effort sums: measured 2.4e-15; a dropped bias
     // term or a wrong joint index gives errors of order 1
-    assert!(err < 1e-12, "model: relative error {err:.2e}");
+    assert!(err < 1e-12, "{point}: model: relative error {err:.2e}");
 
     // (2) one step of the rapier multibody from rest, without joint damping (F_v q̇ = 0
     // at rest, and rapier's damping acts implicitly within the step)
@@ -80,7 +105,7 @@ fn nominal_feedback_linearization_gives_the_commanded_acceleration() {
     p.set_torques(&tau);
     p.step();
     let qdd_engine = DVector::from_iterator(6, p.qd()[1..].iter().map(|v| v / dt));
-    let a_engine = &j6 * &qdd_engine;
+    let a_engine = to_f(&j6 * &qdd_engine);
     let err_e = (a_engine - DVector::from_column_slice(a_cmd.as_slice())).norm() / a_cmd.norm();
     // rapier's semi-implicit step against the exact q̈(0): measured 7.2e-7 here (the
     // plant-vs-model test measures up to 5.2e-6 on random torques); 5e-5 as there
@@ -128,6 +153,10 @@ fn the_constraint_frame_uses_the_tips_that_act_now() {
             .iter()
             .fold(nalgebra::Vector3::zeros(), |s, p| s + p)
             / acting as f64;
-        assert!((st.p_WC - want).norm() < 1e-12, "C at {} vs {want}", st.p_WC);
+        assert!(
+            (st.p_WC - want).norm() < 1e-12,
+            "C at {} vs {want}",
+            st.p_WC
+        );
     }
 }

@@ -17,6 +17,7 @@ seed=$(sed -n 2p $D/pieces/runs.csv | cut -d, -f2)   # the sweeps' common draw
 for v in "recycling_5cm:--set sim.contact_recycling=true" \
          "recycling_5mm:--set sim.contact_recycling=true --set sim.contact_recycle_distance_m=0.005" \
          "no_clustering:--set sim.contact_clustering=false" \
+         "no_coherence:--set sim.contact_coherence=false" \
          "compound:--set segment.collider=compound" \
          "compound_edge_flags:--set segment.collider=compound_fixed_edges" \
          "compound_recycling:--set segment.collider=compound --set sim.contact_recycling=true" \

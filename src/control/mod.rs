@@ -205,7 +205,8 @@ impl Controller {
             let rx = r.cross_matrix();
             let jv = J.fixed_rows::<3>(0) - rx * J.fixed_rows::<3>(3);
             J.fixed_rows_mut::<3>(0).copy_from(&jv);
-            let a_lin = jdqd.fixed_rows::<3>(0) + jdqd.fixed_rows::<3>(3).cross(&r) + w.cross(&w.cross(&r));
+            let a_lin =
+                jdqd.fixed_rows::<3>(0) + jdqd.fixed_rows::<3>(3).cross(&r) + w.cross(&w.cross(&r));
             jdqd.fixed_rows_mut::<3>(0).copy_from(&a_lin);
         }
         Terms {

@@ -168,10 +168,17 @@ mod tests {
         let mut s = FtSupervisor::default();
         assert!(!s.check(&reading([0.0; 3], 1)));
         assert!(!s.check(&reading([117.7, 0.0, 0.0], 2)));
-        assert!(!s.check(&reading([117.7, 0.0, 0.0], 3)), "a steady bias is fresh");
+        assert!(
+            !s.check(&reading([117.7, 0.0, 0.0], 3)),
+            "a steady bias is fresh"
+        );
         assert!(s.check(&reading([117.7, 0.0, 0.0], 3)), "a frozen reading");
         assert!(s.check(&reading([Real::NAN, 0.0, 0.0], 4)));
-        assert_eq!(s.force_S, V3::new(117.7, 0.0, 0.0), "the last good one is kept");
+        assert_eq!(
+            s.force_S,
+            V3::new(117.7, 0.0, 0.0),
+            "the last good one is kept"
+        );
         assert!(s.timed_out(0.001, 0.002) && !s.timed_out(0.001, 0.003));
         assert!(!s.check(&reading([1.0, 2.0, 3.5], 5)));
         assert!(!s.timed_out(0.001, 0.001));

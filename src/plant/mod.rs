@@ -8,6 +8,7 @@
 //! nalgebra.
 pub mod contact;
 pub mod cylinders;
+mod dispatch;
 pub mod env;
 mod loader;
 pub mod multibody;

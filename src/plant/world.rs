@@ -63,6 +63,10 @@ impl World {
         p.contact_recycling = sim.contact_recycling;
         p.normalized_contact_recycle_distance = sim.contact_recycle_distance_m / p.length_unit;
         p.contact_clustering = sim.contact_clustering;
+        if !sim.contact_coherence {
+            self.narrow_phase
+                .set_query_dispatcher(super::dispatch::FreshContacts);
+        }
         p.num_solver_iterations = sim.solver_iterations.max(1);
         p.normalized_allowed_linear_error = sim.allowed_penetration_m / p.length_unit;
         p.contact_softness = SpringCoefficients::new(

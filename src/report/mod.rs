@@ -239,7 +239,8 @@ impl Metrics {
     fn push_phases(&mut self, s: &Sample) {
         if let Some(tc) = self.t_cyl {
             if s.t < tc + 0.5 && s.sensor_fy.is_finite() {
-                self.impact_peak = Some(self.impact_peak.map_or(s.sensor_fy, |p| p.max(s.sensor_fy)));
+                self.impact_peak =
+                    Some(self.impact_peak.map_or(s.sensor_fy, |p| p.max(s.sensor_fy)));
             }
             if s.t < tc + 0.05 && s.sensor_fy.is_finite() {
                 let dt = self.last_t.map_or(0.0, |p| s.t - p);

@@ -126,6 +126,12 @@ pub struct Sim {
     /// The relative motion (m, translation plus rotation arc) below which a recycled pair
     /// keeps its manifold (rapier's default 0.05).
     pub contact_recycle_distance_m: Real,
+    /// Parry's spatial coherence: keep a manifold (its normal frozen in the shapes' frames)
+    /// while the pair turned less than 1° and its points moved less than 1 mm. On by
+    /// default: without it the ring face's reference face flips between the two near-parallel
+    /// faces and the hold chatters (60 N std at 30 s); with it a normal may lag the turning
+    /// segment by up to 1° (17 mrad), which moved no outcome of the convergence study.
+    pub contact_coherence: bool,
     /// Rapier's contact clustering (the manifolds of one contact plane merged into at most 4
     /// solver points).
     pub contact_clustering: bool,
@@ -147,6 +153,7 @@ impl Default for Sim {
             contact_recycling: false,
             contact_recycle_distance_m: 0.05,
             contact_clustering: true,
+            contact_coherence: true,
         }
     }
 }

@@ -47,7 +47,11 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
         ("cylinders.tip_mass_kg", sc.cylinders.tip_mass_kg, 1e5),
         ("cylinders.start_gap_m", sc.cylinders.start_gap_m, 100.0),
         ("cylinders.stroke_m", sc.cylinders.stroke_m, 100.0),
-        ("cylinders.reach_margin_m", sc.cylinders.reach_margin_m, 10.0),
+        (
+            "cylinders.reach_margin_m",
+            sc.cylinders.reach_margin_m,
+            10.0,
+        ),
         ("sim.t_end_s", sc.sim.t_end_s, 1e6),
         ("sim.dt_s", sc.sim.dt_s, 1.0),
     ];

@@ -199,9 +199,7 @@ pub fn tip_within(sector: &Sector, p_T: &Vector3<Real>, margin: Real) -> bool {
     let r = x.hypot(z);
     let theta = z.atan2(x);
     let eps = 1e-12 + margin;
-    r >= sector.r1 - eps
-        && r <= sector.r2 + eps
-        && theta.abs() * r <= (sector.phi / 2.0) * r + eps
+    r >= sector.r1 - eps && r <= sector.r2 + eps && theta.abs() * r <= (sector.phi / 2.0) * r + eps
 }
 
 /// One fixed segment of the ring, in the ring frame R (face at y_R = 0).

@@ -232,17 +232,28 @@ impl<'a> Loop<'a> {
                 name(k)
             ));
         }
-        if let Some(&k) = self
-            .free
-            .iter()
-            .find(|&&k| qd[k].abs() > sim.max_joint_speed)
-        {
-            return Some(format!(
-                "runaway: |q̇| of joint {} = {:.3} > sim.max_joint_speed = {} (t = {t:.3} s)",
-                name(k),
-                qd[k],
+        for &k in &self.free {
+            let limit = self.b.nominal.joints[k].velocity;
+            let bound = if limit.is_finite() {
+                sim.speed_limit_factor * limit
+            } else {
                 sim.max_joint_speed
-            ));
+            };
+            if qd[k].abs() > bound {
+                let what = if limit.is_finite() {
+                    format!(
+                        "sim.speed_limit_factor {} x its URDF limit {limit}",
+                        sim.speed_limit_factor
+                    )
+                } else {
+                    "sim.max_joint_speed".to_string()
+                };
+                return Some(format!(
+                    "runaway: |q̇| of joint {} = {:.3} > {bound} ({what}) (t = {t:.3} s)",
+                    name(k),
+                    qd[k],
+                ));
+            }
         }
         None
     }
