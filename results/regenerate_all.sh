@@ -1,14 +1,15 @@
 #!/usr/bin/env bash
-# Regenerates every committed result (about 4 minutes on 2 cores; results/bench.md: tools/bench_tables.py). Traces are not kept.
+# Regenerates every committed result (about 15 minutes on 2 cores; results/bench.md: tools/bench_tables.py). Traces are not kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -q
 E=./target/release/erector
+PAPER="--set controller.dob_hz=0 --set controller.control_point=cog --set controller.impedance.p_li=500 --set controller.impedance.d_li=250"
 bash results/paper/regenerate.sh
 $E run scenarios/paper.toml --quiet --plot --out results/paper || true
 $E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --out results/montecarlo || true
-$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --set controller.dob_hz=0 --out results/montecarlo_paper_laws || true
-$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --set controller.dob_hz=0 --set controller.laws.rz=position --out results/montecarlo_pitch_position || true
+$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet $PAPER --out results/montecarlo_paper_laws || true
+$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet $PAPER --set controller.laws.rz=position --out results/montecarlo_pitch_position || true
 tmp=$(mktemp -d)
 $E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --traces --out "$tmp" || true
 $E plot "$tmp" && cp "$tmp"/fig12_montecarlo.* results/montecarlo/ && rm -rf "$tmp"
@@ -17,6 +18,11 @@ $E sweep scenarios/sweep_misalignment_slot.toml --jobs 2 --quiet --out results/s
 $E plot results/sweep_misalignment_slot
 $E sweep scenarios/sweep_segment_tolerances.toml --jobs 2 --quiet --out results/sweep_segment_tolerances
 $E plot results/sweep_segment_tolerances
+for v in sweep_variants sweep_variants_doi10k; do
+  $E sweep scenarios/$v.toml --jobs 2 --quiet --out results/$v || true
+  $E plot results/$v
+done
+bash results/convergence/run.sh
 find results -name trace.csv -delete
 rm -f results/compare/compare.csv
 python3 tools/readme_tables.py   # the number tables of the READMEs (their prose is by hand)

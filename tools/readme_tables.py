@@ -20,7 +20,7 @@ def replace_table(path, first_cell, rows):
 # results/paper/README.md: the run table and the ring-stiffness table
 cols = [("engine, perturbed (reference)", ""), ("engine, nominal", "engine_nominal/"),
         ("analytic, perturbed", "analytic/"), ("analytic, nominal", "analytic_nominal/"),
-        ("engine, the paper's controller (`dob_hz = 0`)", "engine_paper_laws/"),
+        ("engine, the paper's controller", "engine_paper_laws/"),
         ("analytic, the paper's controller", "analytic_paper_laws/")]
 ss = [S(f"results/paper/{p}summary.json") for _, p in cols]
 rows = ["| quantity | paper (§3.7, Fig. 9-11) | " + " | ".join(c for c, _ in cols) + " |",
@@ -40,15 +40,18 @@ row("τx peak after ring contact (raw)", "≈ 800 N m", lambda s: f"{s['torque_x
 row("flush (face angle < 0.005 rad) at", "-", lambda s: f"{s['t_aligned_s']:.2f} s" if s['t_aligned_s'] else "-")
 row("final face angle", "< 0.005 rad (§4)", lambda s: f"{s['face_angle_final_rad']*1e3:.2f} mrad")
 row("final face gap", "< 0.01 m (§4)", lambda s: f"{s['face_gap_final_m']*1e3:.2f} mm")
-row("in-plane error (truth)", "0.01 m (§4)", lambda s: f"{s['inplane_error_final_m']*1e3:.1f} mm")
-row("pass (stable, angle, gap)", "-", lambda s: "yes" if s['pass'] else "no")
+row("face centre off its slot: tangential / radial", "-", lambda s: f"{s['inplane_tangential_final_m']*1e3:+.1f} / {s['inplane_radial_final_m']*1e3:+.1f} mm")
+row("in-plane offset (norm)", "0.01 m (§4)", lambda s: f"{s['inplane_error_final_m']*1e3:.1f} mm")
+row("largest face angle after flush (hold to 30 s)", "-", lambda s: f"{s['face_angle_max_after_flush_rad']*1e3:.2f} mrad" if s.get('face_angle_max_after_flush_rad') is not None else "-")
+row("tip impact: peak / impulse over 50 ms", "-", lambda s: f"{s['tip_impact_peak_n']:.0f} N / {s['tip_impact_impulse_n_s']:.1f} N s")
+row("pass (stable, angle, gap, in-plane, ring held)", "-", lambda s: "yes" if s['pass'] else "no")
 ki = S("results/paper/engine_position_ki2/summary.json")
-rows.append(f"| in-plane error with `controller.position_ki = 2` (paper's controller) | - | | | | | {ki['inplane_error_final_m']*1e3:.1f} mm | |")
+rows.append(f"| radial offset with `controller.position_ki = 2` (paper's controller) | - | | | | | {ki['inplane_radial_final_m']*1e3:+.1f} mm | |")
 replace_table("results/paper/README.md", "| quantity", rows)
 ke = ["| ring stiffness K_e (N/m) | engine: raw peak / alignment mean (N m) | analytic: raw peak / alignment mean (N m) |", "|---|---|---|"]
 for k in ["2.5e5", "5e5", "1e6", "2e6", "5e6"]:
     e = S(f"results/paper/ke/engine_{k}/summary.json"); a = S(f"results/paper/ke/analytic_{k}/summary.json")
-    fail = lambda s: "" if s["pass"] else f" (fails: face angle {s['face_angle_final_rad']*1e3:.1f} mrad at 14 s)"
+    fail = lambda s: "" if s["pass"] else f" (fails: face angle {s['face_angle_final_rad']*1e3:.1f} mrad, in-plane {s['inplane_error_final_m']*1e3:.1f} mm)"
     ke.append(f"| {k}{' (default)' if k == '1e6' else ''} | {e['torque_x_peak_nm']:.0f} / {e['torque_x_align_mean_nm']:.0f}{fail(e)} | {a['torque_x_peak_nm']:.0f} / {a['torque_x_align_mean_nm']:.0f}{fail(a)} |")
 replace_table("results/paper/README.md", "| ring stiffness K_e", ke)
 
@@ -64,7 +67,7 @@ def f(s, k, sc, fmt, unit):
     return t + (f" ({x['n']} runs)" if x["n"] != s["runs"] else "")
 
 
-mrows = ["| metric (min / median / max over 50 runs) | `paper.toml`: paper's laws + observer (`results/montecarlo`) | the paper's controller (`results/montecarlo_paper_laws`) | paper's controller, pitch under position control (`results/montecarlo_pitch_position`) |", "|---|---|---|---|"]
+mrows = ["| metric (min / median / max over 50 runs) | `paper.toml` (`results/montecarlo`) | the paper's controller (`results/montecarlo_paper_laws`) | paper's controller, pitch under position control (`results/montecarlo_pitch_position`) |", "|---|---|---|---|"]
 for name, g in [("stable / passed", lambda s: f"{s['stable']} / **{s['passed']}**"),
                 ("C.y force while pushed", lambda s: f(s, "force_y_mean_n", 1, "{:.1f}", " N")),
                 ("C.y force at the end", lambda s: f(s, "force_y_final_n", 1, "{:.1f}", " N")),
@@ -74,7 +77,9 @@ for name, g in [("stable / passed", lambda s: f"{s['stable']} / **{s['passed']}*
                 ("flush (face angle < 0.005 rad) at", lambda s: f(s, "t_aligned_s", 1, "{:.2f}", " s")),
                 ("final face angle", lambda s: f(s, "face_angle_final_rad", 1e3, "{:.2f}", " mrad")),
                 ("final face gap", lambda s: f(s, "face_gap_final_m", 1e3, "{:.2f}", " mm")),
-                ("in-plane error (truth)", lambda s: f(s, "inplane_error_final_m", 1e3, "{:.1f}", " mm"))]:
+                ("face centre off its slot, tangential", lambda s: f(s, "inplane_tangential_final_m", 1e3, "{:+.1f}", " mm")),
+                ("face centre off its slot, radial", lambda s: f(s, "inplane_radial_final_m", 1e3, "{:+.1f}", " mm")),
+                ("in-plane offset (norm)", lambda s: f(s, "inplane_error_final_m", 1e3, "{:.1f}", " mm"))]:
     mrows.append(f"| {name} | {g(A)} | {g(B)} | {g(C)} |")
 replace_table("results/montecarlo/README.md", "| metric (min / median / max", mrows)
 
@@ -94,6 +99,16 @@ for k in sorted(by, key=float):
                  + (f"{min(tq):.0f}-{max(tq):.0f} N m" if tq else "- (aligned at contact)") + f" | {max(fa):.2f} mrad |")
 replace_table("results/sweep_misalignment_slot/README.md", "| misalignment (rad)", srows)
 
+# results/sweep_variants*/README.md: the points that fail, if any
+for v in ["sweep_variants", "sweep_variants_doi10k"]:
+    rr = list(csv.DictReader(open(f"results/{v}/runs.csv")))
+    keys = ["segment.phi_deg", "segment.thickness_m", "segment.r1_m", "segment.mass_kg", "ring.rot_x_rad", "ring.rot_z_rad"]
+    vrows = ["| point | arc (°) | wall (m) | r1 (m) | mass (kg) | rot C.x / C.z (mrad) | face angle (mrad) | gap (mm) | in-plane (mm) | flush at (s) | pass |", "|---|---|---|---|---|---|---|---|---|---|---|"]
+    for x in rr:
+        ta = x["t_aligned_s"]
+        vrows.append(f"| {x['index']} | {float(x[keys[0]]):.1f} | {float(x[keys[1]]):.3f} | {float(x[keys[2]]):.3f} | {float(x[keys[3]]):.0f} | {float(x[keys[4]])*1e3:+.1f} / {float(x[keys[5]])*1e3:+.1f} | {float(x['face_angle_final_rad'])*1e3:.2f} | {float(x['face_gap_final_m'])*1e3:.2f} | {float(x['inplane_error_final_m'])*1e3:.1f} | " + (f"{float(ta):.1f}" if ta != "NaN" else "-") + f" | {x['pass']} |")
+    replace_table(f"results/{v}/README.md", "| point | arc", vrows)
+
 # results/compare/README.md
 c = S("results/compare/compare.json")
 e, a, d, t = c["engine"], c["analytic"], c["difference_engine_minus_analytic"], c["traces"]
@@ -102,12 +117,13 @@ replace_table("results/compare/README.md", "| quantity", f"""| quantity | engine
 | tips touch | {e['t_cylinder_contact_s']:.3f} s | {a['t_cylinder_contact_s']:.3f} s | {d['t_cylinder_contact_s']*1e3:+.0f} ms | one controller sample |
 | ring contact | {e['t_ring_contact_s']:.3f} s | {a['t_ring_contact_s']:.3f} s | {d['t_ring_contact_s']*1e3:+.0f} ms | 50 ms |
 | C.y force while pushed | {e['force_y_mean_n']:.1f} N | {a['force_y_mean_n']:.1f} N | {d['force_y_mean_n']:+.2f} N | 1% |
-| τx while turning flush (mean) | {e['torque_x_align_mean_nm']:.0f} N m | {a['torque_x_align_mean_nm']:.0f} N m | {d['torque_x_align_mean_nm']:+.0f} N m | 15% |
+| τx while turning flush (mean) | {e['torque_x_align_mean_nm']:.0f} N m | {a['torque_x_align_mean_nm']:.0f} N m | {d['torque_x_align_mean_nm']:+.0f} N m | 10% |
 | τx raw peak | {e['torque_x_peak_nm']:.0f} N m | {a['torque_x_peak_nm']:.0f} N m | {d['torque_x_peak_nm']:+.0f} N m | - (impact, see below) |
 | flush at | {e['t_aligned_s']:.2f} s | {a['t_aligned_s']:.2f} s | {d['t_aligned_s']:+.2f} s | - |
 | final face angle | {e['face_angle_final_rad']*1e3:.2f} mrad | {a['face_angle_final_rad']*1e3:.2f} mrad | {d['face_angle_final_rad']*1e3:+.2f} mrad | both < 5 mrad |
 | final face gap | {e['face_gap_final_m']*1e3:.2f} mm | {a['face_gap_final_m']*1e3:.2f} mm | {d['face_gap_final_m']*1e3:+.2f} mm | both < 10 mm |
-| in-plane error | {e['inplane_error_final_m']*1e3:.1f} mm | {a['inplane_error_final_m']*1e3:.1f} mm | {d['inplane_error_final_m']*1e3:+.1f} mm | - |
+| face centre off its slot, tangential | {e['inplane_tangential_final_m']*1e3:+.2f} mm | {a['inplane_tangential_final_m']*1e3:+.2f} mm | {(e['inplane_tangential_final_m']-a['inplane_tangential_final_m'])*1e3:+.2f} mm | 5 mm |
+| face centre off its slot, radial | {e['inplane_radial_final_m']*1e3:+.2f} mm | {a['inplane_radial_final_m']*1e3:+.2f} mm | {(e['inplane_radial_final_m']-a['inplane_radial_final_m'])*1e3:+.2f} mm | 5 mm |
 | ring impulse over the first 0.1 s | {t['ring_impulse_engine_n_s']:.1f} N s | {t['ring_impulse_analytic_n_s']:.1f} N s | {100*(t['ring_impulse_engine_n_s']/t['ring_impulse_analytic_n_s']-1):+.1f}% | 5% |
 | RMS difference of the C.y force after tip contact | | | {t['force_y_rms_diff_n']:.1f} N | (dominated by the two impact transients) |""".split("\n"))
 print("tables rewritten")

@@ -89,7 +89,8 @@ pub struct Summary {
     pub force_y_final_std_n: Option<Real>,
     #[serde(default)]
     pub ring_force_final_std_n: Option<Real>,
-    /// The hold after flush: the largest face angle and gap, and when the ring was lost
+    /// The hold, from 1 s after the face first came flush: the largest face angle and gap,
+    /// and when the ring was lost
     /// (force under 1 N for 0.1 s), if it was (a lost ring fails the placement).
     #[serde(default)]
     pub face_angle_max_after_flush_rad: Option<Real>,
@@ -257,9 +258,12 @@ impl Metrics {
         }
         self.last_t = Some(s.t);
         if let Some(ta) = self.t_aligned {
+            // the hold: from 1 s after the face first came flush (the turn has settled)
             let max = |m: &mut Option<Real>, v: Real| *m = Some(m.map_or(v, |p: Real| p.max(v)));
-            max(&mut self.face_angle_max_after_flush, s.face_angle);
-            max(&mut self.face_gap_max_after_flush, s.face_gap);
+            if s.t >= ta + 1.0 {
+                max(&mut self.face_angle_max_after_flush, s.face_angle);
+                max(&mut self.face_gap_max_after_flush, s.face_gap);
+            }
             if s.ring_force_n < 1.0 && s.t > ta {
                 let since = *self.ring_gone_since.get_or_insert(s.t);
                 if s.t - since >= 0.1 - 1e-9 && self.t_ring_lost.is_none() {

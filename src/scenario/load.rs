@@ -111,7 +111,8 @@ fn key_at(text: &str, line: usize) -> Option<String> {
 
 /// Parses scenario text (no overrides).
 pub fn parse_scenario(text: &str, file: &Path) -> Result<Scenario, ScenarioError> {
-    let sc: Scenario = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
+    let mut sc: Scenario = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
+    sc.resolve_derived();
     validate(&sc, file)?;
     Ok(sc)
 }
@@ -139,6 +140,7 @@ pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioE
     let text = std::fs::read_to_string(path)
         .map_err(|e| err(path, format!("cannot read the file: {e}")))?;
     let mut sc: Scenario = toml::from_str(&text).map_err(|e| toml_error(&text, path, &e))?;
+    sc.resolve_derived();
     if !sets.is_empty() {
         sc = apply_sets(&sc, sets, path)?;
     } else {
@@ -218,6 +220,7 @@ pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenari
     let text = toml::to_string(&table).map_err(|e| err(file, e.to_string()))?;
     let mut out: Scenario =
         toml::from_str(&text).map_err(|e| err(file, format!("--set: {}", e.message())))?;
+    out.resolve_derived();
     validate(&out, file)?;
     out.file = file.into();
     Ok(out)
@@ -236,7 +239,13 @@ fn full_table(sc: &Scenario) -> Result<toml::Table, String> {
 
 /// Keys whose default is "absent" (optional values), settable although not serialized.
 fn option_key(key: &str) -> bool {
-    matches!(key, "cylinders.radius_m" | "cylinders.spacing_deg")
+    matches!(
+        key,
+        "cylinders.radius_m"
+            | "cylinders.spacing_deg"
+            | "segment.thickness_m"
+            | "robot.place_at_slot"
+    )
 }
 
 fn parse_value(s: &str) -> toml::Value {

@@ -166,6 +166,12 @@ pub struct Robot {
     pub q0_rad: Real,
     /// Start configuration of q1..q6 (rad or m).
     pub q_start: [Real; 6],
+    /// Place the segment in its slot at the start: solve for q1..q6 (from `q_start`) so that
+    /// its centre of gravity sits at the sector's radius on the slot's centre line, axes
+    /// radial/axial/tangential, at the axial position `q_start` gives. For segments other
+    /// than the one the erector's start pose was made for (another radius or section).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub place_at_slot: bool,
     /// Frame names in the URDF.
     pub sensor_link: String,
     pub segment_link: String,
@@ -176,6 +182,7 @@ impl Default for Robot {
         Robot {
             q0_rad: 0.0,
             q_start: [0.0; 6],
+            place_at_slot: false,
             sensor_link: "sensor".into(),
             segment_link: "segment".into(),
         }
@@ -208,6 +215,10 @@ pub struct Segment {
     pub r2_m: Real,
     pub phi_deg: Real,
     pub w_m: Real,
+    /// Wall thickness (m): when given, `r2_m = r1_m + thickness_m` (for sweeps of the
+    /// section at a fixed inner radius).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub thickness_m: Option<Real>,
     /// Facets along the arcs of the collider (triangle mesh or compound pieces).
     pub pieces: usize,
     /// The collider: `trimesh` (default: a closed triangle mesh with parry's internal-edge
@@ -226,6 +237,7 @@ impl Default for Segment {
             r2_m: 2.50,
             phi_deg: 44.0,
             w_m: 1.0,
+            thickness_m: None,
             pieces: 24,
             collider: SegmentCollider::Trimesh,
             mass_kg: 1200.0,
@@ -316,8 +328,10 @@ pub struct Cylinders {
     /// Oil-column stiffness (N/m) and the valve's damping (N s/m).
     pub stiffness_n_m: Real,
     pub damping_n_s_m: Real,
-    /// Cylinders whose tips lie within this distance of the segment's outline (m) are built
-    /// movable and extend with the schedule; the others stay retracted.
+    /// Cylinders whose tips lie within this distance of the segment's outline at the start
+    /// (m; 0 = eq. (7)-(8) exactly) are built movable and extend with the schedule; the
+    /// others stay retracted. A margin lets a cylinder beside the segment extend and scrape
+    /// its end face (seen: 2.1 kN sideways on a 67° segment, 56 mm off its slot).
     pub reach_margin_m: Real,
 }
 
@@ -337,7 +351,7 @@ impl Default for Cylinders {
             force_limit_n: 700.0,
             stiffness_n_m: 2.0e7,
             damping_n_s_m: 2.0e4,
-            reach_margin_m: 0.1,
+            reach_margin_m: 0.0,
         }
     }
 }
@@ -408,6 +422,13 @@ impl Cylinders {
 }
 
 impl Scenario {
+    /// Values that follow from others: `segment.r2_m` from `segment.thickness_m`.
+    pub fn resolve_derived(&mut self) {
+        if let Some(th) = self.segment.thickness_m {
+            self.segment.r2_m = self.segment.r1_m + th;
+        }
+    }
+
     /// All defaults (the paper's case) under a name.
     pub fn default_named(name: &str) -> Scenario {
         toml::from_str(&format!("name = {:?}", name)).expect("defaults deserialize")

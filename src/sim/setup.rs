@@ -34,6 +34,8 @@ pub enum SetupError {
         n: usize,
         free: usize,
     },
+    #[error("{file}: robot.place_at_slot: the erector cannot hold the segment in its slot: {why}")]
+    Unreachable { file: PathBuf, why: String },
 }
 
 impl From<SetupError> for crate::error::Error {
@@ -114,6 +116,10 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
     };
     let mut q = vec![sc.robot.q0_rad];
     q.extend_from_slice(&sc.robot.q_start);
+    if sc.robot.place_at_slot {
+        let frame = nominal.frame_id(&sc.robot.segment_link)?;
+        q = place_at_slot(&nominal, sc, frame, &q, &locked)?;
+    }
     let plant = Plant::build(&nominal, sc, &[(0, sc.robot.q0_rad)], &q, seg_link);
     check_fault_tips(sc, plant.truth().n_tips())?;
     let segment_frame = nominal.frame_id(&sc.robot.segment_link)?;
@@ -128,6 +134,66 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
         sensor_frame,
         locked,
     })
+}
+
+/// `robot.place_at_slot`: Newton on the free joints (from `q`) until the segment frame T has
+/// its centre of gravity at the sector's `x_c` from the tunnel axis on the slot's centre
+/// line (angle q0), axes radial/axial/tangential, at the axial position it starts at.
+fn place_at_slot(
+    m: &RobotModel,
+    sc: &Scenario,
+    frame: usize,
+    q: &[crate::Real],
+    locked: &[usize],
+) -> Result<Vec<crate::Real>, SetupError> {
+    use crate::dynamics::{jacobian, kinematics, DynData};
+    use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, UnitQuaternion};
+    let fail = |why: String| SetupError::Unreachable {
+        file: sc.file.clone(),
+        why,
+    };
+    let mut q = q.to_vec();
+    let mut d = DynData::new(m);
+    kinematics::forward_kinematics(m, &mut d, &q);
+    let y0 = kinematics::frame_pose(m, &d, frame).pos.y;
+    let x = crate::scene::around(sc.robot.q0_rad);
+    let x_c = Sector::from_segment(&sc.segment).x_c();
+    let target_p = x * x_c + Vector3::y() * y0;
+    let target_R = Matrix3::from_columns(&[x, Vector3::y(), x.cross(&Vector3::y())]);
+    let target_q =
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(target_R));
+    let free: Vec<usize> = (0..m.nq()).filter(|k| !locked.contains(k)).collect();
+    for _ in 0..100 {
+        let j = jacobian::frame_jacobian(m, &mut d, &q, frame).clone();
+        let x_wt = kinematics::frame_pose(m, &d, frame);
+        let cur = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x_wt.rot));
+        let e_o = (target_q * cur.inverse()).scaled_axis();
+        let e_p = target_p - x_wt.pos;
+        let e = DVector::from_column_slice(&[e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z]);
+        if e.norm() < 1e-12 {
+            for &k in &free {
+                let jt = &m.joints[k];
+                if q[k] < jt.lower || q[k] > jt.upper {
+                    return Err(fail(format!(
+                        "joint {} would start at {:.4}, outside its limits [{}, {}]",
+                        jt.name, q[k], jt.lower, jt.upper
+                    )));
+                }
+            }
+            return Ok(q);
+        }
+        let jf = DMatrix::from_fn(6, free.len(), |r, c| j[(r, free[c])]);
+        let dq = jf
+            .svd(true, true)
+            .solve(&e, 1e-9)
+            .map_err(|e| fail(e.to_string()))?;
+        for (c, &k) in free.iter().enumerate() {
+            q[k] += dq[c];
+        }
+    }
+    Err(fail(format!(
+        "no joint configuration puts its centre of gravity {x_c:.3} m from the tunnel axis"
+    )))
 }
 
 /// The faults' tip lists must name acting cylinders.
