@@ -29,18 +29,19 @@ pub mod linearization;
 pub mod observer;
 pub mod selection;
 pub mod supervision;
+mod terms;
 
 pub use io::{ControlStatus, ControllerSetup, CylinderGeometry};
 pub use selection::selection;
 
-use crate::dynamics::{jacobian, kinematics, DynData};
+use crate::dynamics::DynData;
 use crate::model::RobotModel;
 use crate::scenario::{self, Law};
-use crate::scene::{constraint_frame, tip_can_act};
+
 use crate::sensor::Measurements;
 use crate::Real;
 use laws::AxisState;
-use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
+use nalgebra::{Matrix3, Matrix6, UnitQuaternion, Vector3, Vector6};
 use observer::DisturbanceObserver;
 use selection::Trigger;
 use supervision::{ContactSupervisor, FtSupervisor, Release};
@@ -183,64 +184,6 @@ impl Controller {
             tips_acting: self.acting_W.len(),
         };
         &self.status
-    }
-
-    /// Stage 1: the model's terms in one pass (RNEA with q̈ = 0, CRBA, J, J̇q̇), eq. (9),
-    /// (11), (12), restricted to the free joints.
-    fn model_terms(&mut self, q: &[Real], qd: &[Real]) -> Terms {
-        let seg = self.setup.segment_frame;
-        let jdqd = jacobian::all_terms(&self.model, &mut self.data, q, qd, seg);
-        let f = &self.free;
-        let J = Matrix6::from_fn(|r, k| self.data.jacobian[(r, f[k])]);
-        let D = Matrix6::from_fn(|r, k| self.data.mass_matrix[(f[r], f[k])]);
-        let bias = std::array::from_fn(|k| self.data.tau[f[k]]);
-        let x_wt = kinematics::frame_pose(&self.model, &self.data, seg);
-        let x_ws = kinematics::frame_pose(&self.model, &self.data, self.setup.sensor_frame);
-        let qd6 = Vector6::from_fn(|k, _| qd[f[k]]);
-        let (mut J, mut jdqd) = (J, jdqd);
-        let r = x_wt.rot * self.control_offset_T;
-        if self.control_offset_T != V3::zeros() {
-            // a point r from T: v_F = v_T + ω × r, a_F = a_T + α × r + ω × (ω × r)
-            let w = J.fixed_rows::<3>(3) * qd6;
-            let rx = r.cross_matrix();
-            let jv = J.fixed_rows::<3>(0) - rx * J.fixed_rows::<3>(3);
-            J.fixed_rows_mut::<3>(0).copy_from(&jv);
-            let a_lin =
-                jdqd.fixed_rows::<3>(0) + jdqd.fixed_rows::<3>(3).cross(&r) + w.cross(&w.cross(&r));
-            jdqd.fixed_rows_mut::<3>(0).copy_from(&a_lin);
-        }
-        Terms {
-            J,
-            D,
-            jdqd,
-            bias,
-            p_T: x_wt.pos,
-            p_F: x_wt.pos + r,
-            q_T: UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x_wt.rot)),
-            R_WT: x_wt.rot,
-            p_S: x_ws.pos,
-            R_WS: x_ws.rot,
-            twist: J * qd6,
-        }
-    }
-
-    /// Stage 2a: C from the tips that act (eq. 7-8 on the estimated segment pose), which the
-    /// strokes and the cylinder geometry place; from every tip if none does.
-    fn constraint_frame(&mut self, strokes: &[Real], x: &Terms) -> (V3, Matrix3<Real>) {
-        self.setup.cylinders.tips_into(strokes, &mut self.tips_W);
-        self.acting_W.clear();
-        for p in &self.tips_W {
-            let p_T = x.R_WT.transpose() * (p - x.p_T);
-            if tip_can_act(&self.setup.sector, &p_T) {
-                self.acting_W.push(*p);
-            }
-        }
-        let tips = if self.acting_W.is_empty() {
-            &self.tips_W
-        } else {
-            &self.acting_W
-        };
-        constraint_frame(tips, &x.p_T)
     }
 
     /// Stage 2b: the supervised F/T reading, moved to T (W) and into C.
