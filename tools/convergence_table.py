@@ -11,6 +11,7 @@ STUDIES = [
     ("dt", "sim.dt_s", "plant step (s)"),
     ("contact_hz", "sim.dynamic_contact_natural_frequency_hz", "tip/ring contact natural frequency (Hz)"),
     ("ring_stiffness", "ring.mount_stiffness_n_m", "ring mount stiffness (N/m)"),
+    ("recycle_distance", "sim.contact_recycle_distance_m", "contact recycling distance (m)"),
 ]
 COLS = [
     ("inplane_tangential_final_m", "tangential (mm)", 1e3, 2),

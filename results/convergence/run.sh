@@ -9,18 +9,17 @@ cd "$(dirname "$0")/../.."
 cargo build --release -q
 E=./target/release/erector
 D=results/convergence
-for s in pieces iterations dt contact_hz ring_stiffness; do
+for s in pieces iterations dt contact_hz ring_stiffness recycle_distance; do
   $E sweep $D/$s.toml --jobs 2 --quiet --out $D/$s || true
 done
 # the contact-handling switches, one run each (a sweep takes numbers only)
 seed=$(sed -n 2p $D/pieces/runs.csv | cut -d, -f2)   # the sweeps' common draw
-for v in "recycling_5cm:--set sim.contact_recycling=true" \
-         "recycling_5mm:--set sim.contact_recycling=true --set sim.contact_recycle_distance_m=0.005" \
+for v in "no_recycling:--set sim.contact_recycling=false" \
          "no_clustering:--set sim.contact_clustering=false" \
          "no_coherence:--set sim.contact_coherence=false" \
          "compound:--set segment.collider=compound" \
          "compound_edge_flags:--set segment.collider=compound_fixed_edges" \
-         "compound_recycling:--set segment.collider=compound --set sim.contact_recycling=true" \
+         "compound_recycling_5cm:--set segment.collider=compound --set sim.contact_recycle_distance_m=0.05" \
          "analytic:--contact analytic" \
          "analytic_dt_0.5ms:--contact analytic --set sim.dt_s=0.0005"; do
   name=${v%%:*}; args=${v#*:}
