@@ -14,8 +14,10 @@ fn paper(sets: &[&str]) -> erector::sim::Built {
 
 /// While the tips push the segment alone (6-7 s), each cylinder's force equals its tip's
 /// contact force on the segment (a 20 kg tip barely accelerates). The motor-impulse read
-/// gave -242.6 N against +248.9 N at 4 iterations; now within 1 N at 1, 2 and 4 (the tip's
-/// own inertia at the schedule's constant speed is below 0.1 N).
+/// gave -242.6 N against +248.9 N at 4 iterations; now within 1.5% at 1, 2 and 4: the tip's
+/// own inertia at the schedule's speed is below 0.1 N, but with the shipped contact
+/// recycling the read-back of a recycled manifold differs from the impulse the solver
+/// applied by up to 2.5 N in single steps (0.8 N with recycling off).
 #[test]
 fn cylinder_force_equals_the_tip_force_at_any_iteration_count() {
     for it in [1, 2, 4] {
@@ -29,13 +31,13 @@ fn cylinder_force_equals_the_tip_force_at_any_iteration_count() {
                 for a in 0..tr.n_tips() {
                     let (c, f) = (tr.cylinder_force(a), tr.tip(a).force_W.y);
                     assert!(c > 100.0, "{it} iterations: cylinder force {c} at {t}");
-                    worst = worst.max((c - f).abs());
+                    worst = worst.max((c - f).abs() / f);
                 }
             }
         }
         assert!(
-            worst < 1.0,
-            "{it} iterations: cylinder vs tip force off by {worst} N"
+            worst < 0.015,
+            "{it} iterations: cylinder vs tip force off by {worst:.4} (relative)"
         );
     }
 }
@@ -90,4 +92,33 @@ fn joint_speeds_are_judged_against_the_urdf_limits() {
     assert!(!s.stable);
     let why = s.stop_reason.unwrap();
     assert!(why.contains("URDF limit"), "{why}");
+}
+
+/// The stroke sensors (issue 13): at zero noise the tips the controller computes from the
+/// strokes and the cylinder geometry are the engine's tip positions, along the axis to the
+/// bit and sideways to the impulse joint's drift (a stroke sensor cannot see it; the
+/// controller was handed the engine's positions before): measured 2.5e-13 m with contact
+/// recycling off, 6.5e-9 m with the shipped 2 mm recycling; 1e-7 m bounds it.
+#[test]
+fn stroke_sensors_place_the_tips_where_the_engine_has_them() {
+    let mut b = paper(&["sim.t_end_s=9"]);
+    let setup = b.controller_setup();
+    let mut r = Runner::new(&mut b);
+    let (mut along, mut side): (f64, f64) = (0.0, 0.0);
+    let mut n = 0;
+    while r.advance(None, &mut |_| {}).unwrap() {
+        let tr = r.plant().truth();
+        let strokes: Vec<f64> = (0..tr.n_tips()).map(|a| tr.stroke(a)).collect();
+        let mut tips = vec![nalgebra::Vector3::zeros(); strokes.len()];
+        setup.cylinders.tips_into(&strokes, &mut tips);
+        for (a, p) in tips.iter().enumerate() {
+            let d = tr.tip_position(a) - p;
+            along = along.max(d.y.abs());
+            side = side.max(d.x.hypot(d.z));
+            n += 1;
+        }
+    }
+    assert!(n > 10_000);
+    assert_eq!(along, 0.0, "along the cylinder axis");
+    assert!(side < 1e-7, "sideways {side} m");
 }

@@ -276,9 +276,11 @@ fn encoder_glitch_is_ridden_out() {
         .between(9.5, 14.0)
         .map(|x| diff("face_angle_rad", x["t_s"]))
         .fold(0.0, f64::max);
-    // 0.2 mrad, a 25th of the paper's 5 mrad: the glitch kicks the tangential impedance
-    // (5000 N/m in paper.toml) and the control point on the face; measured 0.09 mrad
-    assert!(angle < 2e-4, "face angle off the clean run by {angle} rad");
+    // 0.5 mrad, a tenth of the paper's 5 mrad: the glitch kicks the tangential impedance
+    // (5000 N/m in paper.toml) and the control point on the face; measured 0.09 mrad with
+    // contact recycling off, 0.29 mrad with the shipped 2 mm recycling (the two runs'
+    // contacts then part at a different step)
+    assert!(angle < 5e-4, "face angle off the clean run by {angle} rad");
     assert_eq!(r.summary["pass"], true);
 }
 
