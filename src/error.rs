@@ -7,7 +7,7 @@
 //! | 2 | bad input: one line naming the file and the key or element |
 //! | 70 | an internal error (a bug: please report it) |
 //! | 74 | an I/O or environment failure: the path and what was being done |
-//! | 130 | interrupted (SIGINT); what finished is kept |
+//! | 130, 143, 129 | stopped by SIGINT (Ctrl-C), SIGTERM, SIGHUP; what finished is kept |
 //!
 //! Loading returns these as values (Drake's user-input tier); invariants are `assert!`.
 use std::path::{Path, PathBuf};
@@ -21,15 +21,17 @@ pub enum Error {
     /// A run that completed but failed its criteria or diverged: exit 1.
     #[error("{0}")]
     RunFailed(String),
-    /// Stopped by a signal; the message says what was kept: exit 130.
-    #[error("{0}")]
-    Interrupted(String),
+    /// Stopped by a signal (its number); the message says what was kept: exit 128 + signal
+    /// (130 SIGINT, 143 SIGTERM, 129 SIGHUP).
+    #[error("{1}")]
+    Interrupted(i32, String),
     /// Reading or writing `path` failed while doing `action`: exit 74.
-    #[error("{}: {action}: {source}", path.display())]
+    #[error("{}: {action}: {err}", path.display())]
     Io {
         path: PathBuf,
         action: String,
-        source: std::io::Error,
+        /// The OS error (not a `source`: the message already ends with it).
+        err: std::io::Error,
     },
 }
 
@@ -42,6 +44,7 @@ pub mod exit {
     pub const BAD_INPUT: u8 = 2;
     pub const INTERNAL: u8 = 70;
     pub const IO: u8 = 74;
+    /// 128 + the signal: SIGINT 130 (SIGTERM 143, SIGHUP 129).
     pub const INTERRUPTED: u8 = 130;
 }
 
@@ -58,7 +61,7 @@ impl Error {
         Error::Io {
             path: path.into(),
             action: action.into(),
-            source,
+            err: source,
         }
     }
 
@@ -66,7 +69,7 @@ impl Error {
         match self {
             Error::Input(_) => exit::BAD_INPUT,
             Error::RunFailed(_) => exit::RUN_FAILED,
-            Error::Interrupted(_) => exit::INTERRUPTED,
+            Error::Interrupted(s, _) => (128 + s).clamp(129, 255) as u8,
             Error::Io { .. } => exit::IO,
         }
     }

@@ -12,6 +12,7 @@ pub mod cli;
 pub mod control;
 pub mod dynamics;
 pub mod error;
+pub mod figures;
 pub mod model;
 pub mod output;
 pub mod plant;
@@ -34,6 +35,6 @@ pub const LAYERS: &[&[&str]] = &[
     &["scene", "sensor", "output"],
     &["control", "plant"],
     &["sim"],
-    &["batch", "replay"],
+    &["batch", "replay", "figures"],
     &["cli"],
 ];

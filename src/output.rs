@@ -8,7 +8,7 @@ use crate::trace::{Schema, TraceWriter};
 use std::path::{Path, PathBuf};
 
 /// Writes `text` to `path` atomically: to `path.partial`, synced, then renamed over `path`.
-pub fn write_atomic(path: &Path, text: &str) -> Result<()> {
+pub fn write_atomic(path: &Path, text: impl AsRef<[u8]>) -> Result<()> {
     let tmp = partial(path);
     std::fs::write(&tmp, text).at(&tmp, "writing")?;
     std::fs::File::open(&tmp)
@@ -31,16 +31,135 @@ pub fn write_json(path: &Path, v: &impl serde::Serialize) -> Result<()> {
     write_atomic(path, &(text + "\n"))
 }
 
-/// A run's output directory: `scenario.toml`, `trace.csv`, `summary.json`.
+/// Creates an output directory and its parents, saying so plainly when a file is in the way.
+pub fn make_dir(path: &Path) -> Result<()> {
+    let action = "creating the output directory";
+    if let Some(p) = path.ancestors().find(|p| p.exists()) {
+        if !p.is_dir() {
+            return Err(Error::io(
+                path,
+                action,
+                std::io::Error::other(format!("{} is a file, not a directory", p.display())),
+            ));
+        }
+    }
+    std::fs::create_dir_all(path).at(path, action)
+}
+
+/// An exclusive lock on an output directory (`DIR/.erector.lock`, held while the writer
+/// lives; the OS releases it when the process ends, however it ends).
+pub struct DirLock {
+    _file: std::fs::File,
+}
+
+/// Takes the directory's lock, or says that another process holds it.
+pub fn lock_dir(dir: &Path) -> Result<DirLock> {
+    let p = dir.join(".erector.lock");
+    let f = std::fs::OpenOptions::new()
+        .create(true)
+        .truncate(false)
+        .write(true)
+        .open(&p)
+        .at(&p, "opening the output directory's lock")?;
+    match f.try_lock() {
+        Ok(()) => Ok(DirLock { _file: f }),
+        Err(std::fs::TryLockError::WouldBlock) => Err(Error::io(
+            dir,
+            "taking the output directory",
+            std::io::Error::other(
+                "another erector process is writing here; wait for it or choose another --out",
+            ),
+        )),
+        Err(std::fs::TryLockError::Error(e)) => Err(Error::io(&p, "locking", e)),
+    }
+}
+
+/// What a directory holds, by its manifest files.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Holds {
+    Nothing,
+    /// A run's result, with its scenario hash (empty if its summary is missing).
+    Run(String),
+    /// A batch (`batch.json`).
+    Batch,
+}
+
+/// What `dir` holds: a batch's `batch.json`, a run's `summary.json` or trace, or nothing.
+pub fn holds(dir: &Path) -> Holds {
+    if dir.join("batch.json").is_file() {
+        return Holds::Batch;
+    }
+    let hash = std::fs::read_to_string(dir.join("summary.json"))
+        .ok()
+        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+        .and_then(|v| v["scenario_hash"].as_str().map(String::from));
+    match hash {
+        Some(h) => Holds::Run(h),
+        None if dir.join("trace.csv").is_file() => Holds::Run(String::new()),
+        None => Holds::Nothing,
+    }
+}
+
+/// The files a run writes (removed before a run writes there again, the manifest first).
+const RUN_FILES: [&str; 12] = [
+    "summary.json",
+    "trace.csv",
+    "trace.csv.partial",
+    "trace.csv.unfinished",
+    "scenario.toml",
+    "replay.rrd",
+    "fig09_position.svg",
+    "fig09_position.png",
+    "fig10_orientation.svg",
+    "fig10_orientation.png",
+    "fig11_sensor.svg",
+    "fig11_sensor.png",
+];
+
+/// A run's output directory: `scenario.toml`, `trace.csv`, `summary.json` (its manifest).
 pub struct RunDir {
     pub path: PathBuf,
+    _lock: DirLock,
 }
 
 impl RunDir {
-    /// Creates the directory (and its parents).
-    pub fn create(path: &Path) -> Result<RunDir> {
-        std::fs::create_dir_all(path).at(path, "creating the output directory")?;
-        Ok(RunDir { path: path.into() })
+    /// Creates and takes the directory for a run of the scenario with hash `hash`: refused
+    /// while another process writes there, and over another scenario's result or a batch
+    /// unless `force`. The previous result's files are removed, its summary first, so that
+    /// a run killed midway never leaves an old summary beside a new trace.
+    pub fn create(path: &Path, hash: &str, force: bool) -> Result<RunDir> {
+        make_dir(path)?;
+        let lock = lock_dir(path)?;
+        match holds(path) {
+            Holds::Batch if !force => {
+                return Err(Error::input(format!(
+                    "{}: holds a batch (batch.json): a run would overwrite its summary; choose another --out, or --force to replace it",
+                    path.display()
+                )))
+            }
+            Holds::Run(h) if h != hash && !force => {
+                return Err(Error::input(format!(
+                    "{}: holds the result of another scenario (scenario_hash {}, this one {hash}); choose another --out, or --force to replace it",
+                    path.display(),
+                    if h.is_empty() { "unknown" } else { &h }
+                )))
+            }
+            _ => {}
+        }
+        let mut clear: Vec<&str> = RUN_FILES.to_vec();
+        if force {
+            clear.extend(["batch.json", "runs.csv", "runs.journal"]);
+        }
+        for f in clear {
+            let p = path.join(f);
+            if p.exists() {
+                std::fs::remove_file(&p).at(&p, "removing the previous result")?;
+            }
+        }
+        Ok(RunDir {
+            path: path.into(),
+            _lock: lock,
+        })
     }
 
     pub fn trace_path(&self) -> PathBuf {
@@ -78,16 +197,78 @@ impl RunDir {
         TraceWriter::create(&partial(&self.trace_path()), schema)
     }
 
-    /// Completes the run's files: the trace renamed into place, then the summary.
+    /// Completes the run's files: the trace renamed into place (as `trace.csv.unfinished`
+    /// for a run stopped by a signal), then the summary, the manifest readers check the
+    /// directory against (its `trace_rows`).
     pub fn finish(&self, trace: Option<TraceWriter>, summary: &Summary) -> Result<()> {
+        let mut s = summary.clone();
         if let Some(w) = trace {
             let tmp = w.path().to_path_buf();
-            w.finish()?;
-            std::fs::rename(&tmp, self.trace_path())
-                .at(&self.trace_path(), "renaming into place")?;
+            s.trace_rows = Some(w.finish()?);
+            let to = if summary.complete {
+                self.trace_path()
+            } else {
+                self.path.join("trace.csv.unfinished")
+            };
+            std::fs::rename(&tmp, &to).at(&to, "renaming into place")?;
         }
-        write_json(&self.path.join("summary.json"), summary)
+        write_json(&self.path.join("summary.json"), &s)
     }
+}
+/// A finished run directory as its manifest describes it.
+pub struct RunManifest {
+    pub summary: Summary,
+}
+
+/// Reads and checks a run directory (for plot, replay, compare): `summary.json` present and
+/// complete, `trace.csv` with as many rows as the summary says, the scenario copy of the
+/// same scenario hash. One line naming the file at fault otherwise.
+pub fn check_run_dir(dir: &Path) -> Result<RunManifest> {
+    let sp = dir.join("summary.json");
+    let text = std::fs::read_to_string(&sp).map_err(|e| {
+        Error::input(format!(
+            "{}: {e}: not a finished run (its manifest is written last)",
+            sp.display()
+        ))
+    })?;
+    let summary: Summary = serde_json::from_str(&text)
+        .map_err(|e| Error::input(format!("{}: not a run summary: {e}", sp.display())))?;
+    if !summary.complete {
+        return Err(Error::input(format!(
+            "{}: the run was interrupted ({}); its trace is trace.csv.unfinished",
+            sp.display(),
+            summary.stop_reason.clone().unwrap_or_default()
+        )));
+    }
+    let tp = dir.join("trace.csv");
+    if let Some(want) = summary.trace_rows {
+        let got = crate::trace::count_rows(&tp)?;
+        if got != want {
+            return Err(Error::input(format!(
+                "{}: {got} rows where {} says {want}: the trace is not this run's, or was cut",
+                tp.display(),
+                sp.display()
+            )));
+        }
+    }
+    let cp = dir.join("scenario.toml");
+    if let Ok(copy) = std::fs::read_to_string(&cp) {
+        let tag = "scenario_hash of the run: ";
+        if let Some(h) = copy
+            .find(tag)
+            .and_then(|i| copy.get(i + tag.len()..i + tag.len() + 16))
+        {
+            if h != summary.scenario_hash {
+                return Err(Error::input(format!(
+                    "{}: scenario_hash {h}, {} says {}: the files are of different runs",
+                    cp.display(),
+                    sp.display(),
+                    summary.scenario_hash
+                )));
+            }
+        }
+    }
+    Ok(RunManifest { summary })
 }
 
 /// `path` relative to directory `base` (both made absolute first).

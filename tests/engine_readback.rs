@@ -17,7 +17,10 @@ fn paper(sets: &[&str]) -> erector::sim::Built {
 /// gave -242.6 N against +248.9 N at 4 iterations; now within 1.5% at 1, 2 and 4: the tip's
 /// own inertia at the schedule's speed is below 0.1 N, but with the shipped contact
 /// recycling the read-back of a recycled manifold differs from the impulse the solver
-/// applied by up to 2.5 N in single steps (0.8 N with recycling off).
+/// applied by up to 2.5 N in single steps (0.8 N with recycling off). The cylinder force is
+/// the tip's momentum balance (its contact force plus its inertia), so this checks the
+/// inertia term and the signs; the force itself is checked independently against the
+/// relief valve's 700 N in `tests/faults.rs` (`tip_stuck_at_its_force_limit`, within 1 N).
 #[test]
 fn cylinder_force_equals_the_tip_force_at_any_iteration_count() {
     for it in [1, 2, 4] {
@@ -30,8 +33,10 @@ fn cylinder_force_equals_the_tip_force_at_any_iteration_count() {
                 let tr = r.plant().truth();
                 for a in 0..tr.n_tips() {
                     let (c, f) = (tr.cylinder_force(a), tr.tip(a).force_W.y);
+                    // both pushing (a sign error in either fails here, whatever the ratio)
                     assert!(c > 100.0, "{it} iterations: cylinder force {c} at {t}");
-                    worst = worst.max((c - f).abs() / f);
+                    assert!(f > 100.0, "{it} iterations: tip force {f} at {t}");
+                    worst = worst.max((c - f).abs() / f.abs());
                 }
             }
         }
@@ -40,6 +45,42 @@ fn cylinder_force_equals_the_tip_force_at_any_iteration_count() {
             "{it} iterations: cylinder vs tip force off by {worst:.4} (relative)"
         );
     }
+}
+
+/// In analytic contact each tip carries exactly the reaction of its contact force, and
+/// nothing once it leaves the segment (a rapier user force persists until reset: the last
+/// contact step's reaction kept pushing a tip that had left: 5.4 N after the first bounce at
+/// 4.87 s). The paper run with undamped tips and their retreat at 6 s: bounces, contact,
+/// its loss and the free tips after.
+#[test]
+fn a_tip_carries_only_its_contact_reaction() {
+    let mut b = paper(&[
+        "contact=\"analytic\"",
+        "faults.tip_retreat.enabled=true",
+        // undamped tips: the last contact step before the loss carries a force (with the
+        // damping the separating tip's force is clipped to zero first)
+        "analytic.tips.de_n_s_m=0",
+        "sim.t_end_s=6.5",
+    ]);
+    let mut r = Runner::new(&mut b);
+    let (mut touching, mut free) = (0, 0);
+    while r.advance(None, &mut |_| {}).unwrap() {
+        let tr = r.plant().truth();
+        for a in 0..tr.n_tips() {
+            let (applied, contact) = (tr.tip_applied_force(a), tr.tip(a).force_W);
+            // exact: the plant applies -f itself, or nothing
+            assert_eq!(applied, -contact, "tip {a} at t = {}", r.t());
+            if contact.norm() > 0.0 {
+                touching += 1;
+            } else if r.t() > 6.0 {
+                free += 1;
+            }
+        }
+    }
+    assert!(
+        touching > 1000 && free > 100,
+        "{touching} touching, {free} free samples"
+    );
 }
 
 /// With Coulomb friction μ = 0.3 on the colliders, the ring's force on the turning segment
@@ -121,4 +162,88 @@ fn stroke_sensors_place_the_tips_where_the_engine_has_them() {
     assert!(n > 10_000);
     assert_eq!(along, 0.0, "along the cylinder axis");
     assert!(side < 1e-7, "sideways {side} m");
+}
+
+/// The stroke sensors the controller reads: each reading is the true stroke plus the bias,
+/// rounded to the quantization step (so within half a step of stroke + bias), and with
+/// noise its scatter about that is the noise's standard deviation. 9 s of the paper run
+/// (the tips push from 4.8 s); the truth is read before each sample's step.
+#[test]
+fn stroke_readings_carry_bias_quantization_and_noise() {
+    let (bias, q, noise) = (0.004, 0.001, 0.0005);
+    let mut b = paper(&[
+        &format!("stroke.bias_m={bias}"),
+        &format!("stroke.quantization_m={q}"),
+        "sim.t_end_s=9",
+    ]);
+    let mut r = Runner::new(&mut b);
+    let (mut worst, mut n, mut distinct) = (0.0f64, 0, std::collections::BTreeSet::new());
+    loop {
+        let tr = r.plant().truth();
+        let truth: Vec<f64> = (0..tr.n_tips()).map(|a| tr.stroke(a)).collect();
+        let t = r.t();
+        if !r.advance(None, &mut |_| {}).unwrap() {
+            break;
+        }
+        let m = r.measurements();
+        if (m.t - t).abs() > 1e-12 {
+            continue; // no sample at this step
+        }
+        for (a, s) in truth.iter().enumerate() {
+            let v = m.strokes[a];
+            // a whole number of steps (to the rounding of the multiplication)
+            assert!(
+                ((v / q) - (v / q).round()).abs() < 1e-9,
+                "{v} is not on the {q} m grid"
+            );
+            worst = worst.max((v - (s + bias)).abs());
+            distinct.insert((v / q).round() as i64);
+            n += 1;
+        }
+    }
+    assert!(n > 10_000, "{n} readings");
+    assert!(
+        worst <= q / 2.0 + 1e-12,
+        "reading {worst} m off stroke + bias"
+    );
+    assert!(
+        distinct.len() > 50,
+        "the strokes moved over {} steps only",
+        distinct.len()
+    );
+    // noise alone: the scatter about stroke + bias has the configured standard deviation
+    let mut b = paper(&[
+        &format!("stroke.bias_m={bias}"),
+        &format!("stroke.noise_m={noise}"),
+        "sim.t_end_s=6",
+    ]);
+    let mut r = Runner::new(&mut b);
+    let (mut sum, mut sum2, mut n) = (0.0, 0.0, 0usize);
+    loop {
+        let tr = r.plant().truth();
+        let truth: Vec<f64> = (0..tr.n_tips()).map(|a| tr.stroke(a)).collect();
+        let t = r.t();
+        if !r.advance(None, &mut |_| {}).unwrap() {
+            break;
+        }
+        let m = r.measurements();
+        if (m.t - t).abs() > 1e-12 {
+            continue;
+        }
+        for (a, s) in truth.iter().enumerate() {
+            let e = m.strokes[a] - s - bias;
+            sum += e;
+            sum2 += e * e;
+            n += 1;
+        }
+    }
+    let mean = sum / n as f64;
+    let sd = (sum2 / n as f64 - mean * mean).sqrt();
+    // n = 12 000: the mean within 4 standard errors, the deviation within 5% (its standard
+    // error is 0.65%)
+    assert!(
+        mean.abs() < 4.0 * noise / (n as f64).sqrt(),
+        "mean error {mean}"
+    );
+    assert!((sd / noise - 1.0).abs() < 0.05, "scatter {sd} for {noise}");
 }

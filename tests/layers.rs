@@ -8,25 +8,59 @@ fn layer_of(m: &str) -> Option<usize> {
     erector::LAYERS.iter().position(|l| l.contains(&m))
 }
 
-/// `crate::x` references of a source text, comments removed.
+fn ident(s: &str) -> String {
+    s.trim_start()
+        .chars()
+        .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
+        .collect()
+}
+
+/// `crate::x` references of a source text, comments removed, grouped imports
+/// (`use crate::{a, b::c}`, over several lines too) included.
 fn refs(text: &str) -> BTreeSet<String> {
+    let code: String = text
+        .lines()
+        .map(|l| l.split("//").next().unwrap_or(""))
+        .collect::<Vec<_>>()
+        .join(" ");
     let mut out = BTreeSet::new();
-    for line in text.lines() {
-        let code = line.split("//").next().unwrap_or("");
-        let mut rest = code;
-        while let Some(i) = rest.find("crate::") {
-            let tail = &rest[i + 7..];
-            let name: String = tail
-                .chars()
-                .take_while(|c| c.is_ascii_alphanumeric() || *c == '_')
-                .collect();
-            if !name.is_empty() {
-                out.insert(name);
+    let mut rest = code.as_str();
+    while let Some(i) = rest.find("crate::") {
+        let tail = &rest[i + 7..];
+        if let Some(group) = tail.strip_prefix('{') {
+            // the names at the group's top level
+            let mut depth = 0;
+            let mut start = 0;
+            for (k, c) in group.char_indices() {
+                match c {
+                    '{' => depth += 1,
+                    '}' if depth == 0 => {
+                        out.insert(ident(&group[start..k]));
+                        break;
+                    }
+                    '}' => depth -= 1,
+                    ',' if depth == 0 => {
+                        out.insert(ident(&group[start..k]));
+                        start = k + 1;
+                    }
+                    _ => {}
+                }
             }
-            rest = &tail[..];
+        } else {
+            out.insert(ident(tail));
         }
+        rest = tail;
     }
+    out.remove("");
     out
+}
+
+#[test]
+fn grouped_imports_are_seen() {
+    let r =
+        refs("use crate::{plant::x,\n  sim::{a, b}, // c\n error};\nlet y = crate::batch::f();");
+    let want: BTreeSet<String> = ["plant", "sim", "error", "batch"].map(String::from).into();
+    assert_eq!(r, want);
 }
 
 fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {

@@ -113,11 +113,20 @@ fn one_line_exit_2(o: &std::process::Output, needle: &str) {
 fn bad_run_directories_are_one_line_and_exit_2() {
     let o = erector(&["replay", "/nonexistent/run", "--stills", "/tmp/x"]);
     one_line_exit_2(&o, "/nonexistent/run");
-    // a run directory without its scenario copy
+    // a run directory without its manifest (summary.json, written last): not a finished run
     let src = paper_run();
     let d = tmp("no-scenario");
     std::fs::create_dir_all(&d).unwrap();
     std::fs::copy(src.join("trace.csv"), d.join("trace.csv")).unwrap();
+    let o = erector(&[
+        "replay",
+        d.to_str().unwrap(),
+        "--stills",
+        d.to_str().unwrap(),
+    ]);
+    one_line_exit_2(&o, "summary.json");
+    // ... and without its scenario copy
+    std::fs::copy(src.join("summary.json"), d.join("summary.json")).unwrap();
     let o = erector(&[
         "replay",
         d.to_str().unwrap(),

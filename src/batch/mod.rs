@@ -2,7 +2,7 @@
 //! merging. Every run's seed derives from the batch seed and the run index only, so the
 //! results do not depend on `--jobs`, on the order runs finish in, or on sharding.
 use crate::error::Error;
-use crate::output::{write_atomic, write_json, RunDir};
+use crate::output::RunDir;
 use crate::report::Summary;
 use crate::scenario::Scenario;
 use crate::sim::{self, run::trace_schema};
@@ -10,6 +10,7 @@ use crate::Real;
 use rayon::prelude::*;
 use std::path::Path;
 
+pub mod store;
 pub mod sweep;
 
 /// SplitMix64: the seed of run `index` of a batch seeded `seed`, 63 bits so that it is a
@@ -123,25 +124,38 @@ pub fn montecarlo_jobs(base: &Scenario, seed: u64, indices: &[usize]) -> Vec<Job
 }
 
 /// Runs jobs in parallel on `jobs` threads; `done` is called once per finished run (from
-/// worker threads). Rows come back in index order.
+/// worker threads; an error there stops the batch). After a stop signal no queued run
+/// starts; runs in flight stop at their next sample and come back incomplete (their traces
+/// kept as `trace.csv.unfinished`). Rows come back in index order.
 pub fn run_jobs(
     list: &[Job],
     urdf: &Path,
     jobs: usize,
     traces: Option<&Path>,
-    done: &(dyn Fn() + Sync),
+    done: &(dyn Fn(&RunRow) -> crate::error::Result<()> + Sync),
 ) -> anyhow::Result<Vec<RunRow>> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(jobs.max(1))
         .build()?;
-    let mut rows: Vec<RunRow> = pool.install(|| {
+    let rows: Vec<Option<RunRow>> = pool.install(|| {
         list.par_iter()
             .map(|job| {
+                if sim::interrupted() {
+                    return Ok(None);
+                }
                 let index = job.index;
                 let sc = &job.scenario;
                 let mut b = sim::build(sc, urdf)?;
                 let dir = match traces {
-                    Some(dir) => Some(RunDir::create(&dir.join(format!("run{index:04}")))?),
+                    Some(dir) => {
+                        let d = RunDir::create(
+                            &dir.join(format!("run{index:04}")),
+                            &crate::scenario::scenario_hash(sc),
+                            true,
+                        )?;
+                        d.write_scenario(sc, urdf)?;
+                        Some(d)
+                    }
                     None => None,
                 };
                 let mut writer = match &dir {
@@ -149,27 +163,29 @@ pub fn run_jobs(
                     None => None,
                 };
                 let r = sim::run::run(&mut b, writer.as_mut(), |_| {})?;
-                if let (Some(d), Some(w)) = (&dir, writer) {
-                    let tmp = w.path().to_path_buf();
-                    w.finish()?;
-                    std::fs::rename(&tmp, d.trace_path())?;
+                if let Some(d) = &dir {
+                    d.finish(writer, &r.summary)?;
                 }
-                done();
-                Ok(RunRow {
+                let row = RunRow {
                     index,
                     seed: sc.seed,
                     params: job.params.clone(),
                     summary: r.summary,
-                })
+                };
+                if row.summary.complete {
+                    done(&row)?;
+                }
+                Ok(Some(row))
             })
             .collect::<anyhow::Result<Vec<_>>>()
     })?;
+    let mut rows: Vec<RunRow> = rows.into_iter().flatten().collect();
     rows.sort_by_key(|r| r.index);
     Ok(rows)
 }
 
-/// `runs.csv` text: index, seed, parameter columns, metrics, stable, pass.
-pub fn runs_csv(rows: &[RunRow], param_keys: &[String]) -> String {
+/// The header of `runs.csv`: index, seed, parameter columns, metrics, stable, pass.
+pub fn runs_header(param_keys: &[String]) -> String {
     let mut s = String::from("index,seed");
     for k in param_keys {
         s.push(',');
@@ -179,65 +195,93 @@ pub fn runs_csv(rows: &[RunRow], param_keys: &[String]) -> String {
         s.push(',');
         s.push_str(m);
     }
-    s.push_str(",stable,pass\n");
+    s.push_str(",stable,pass");
+    s
+}
+
+/// One row of `runs.csv` (no newline).
+pub fn runs_row(r: &RunRow) -> String {
+    let mut s = format!("{},{}", r.index, r.seed);
+    for v in &r.params {
+        s.push_str(&format!(",{v}"));
+    }
+    for v in metric_values(&r.summary) {
+        s.push_str(&format!(",{v}"));
+    }
+    s.push_str(&format!(",{},{}", r.summary.stable, r.summary.pass));
+    s
+}
+
+/// `runs.csv` text of rows in index order.
+pub fn runs_csv(rows: &[RunRow], param_keys: &[String]) -> String {
+    let mut s = runs_header(param_keys) + "\n";
     for r in rows {
-        s.push_str(&format!("{},{}", r.index, r.seed));
-        for v in &r.params {
-            s.push_str(&format!(",{v}"));
-        }
-        for v in metric_values(&r.summary) {
-            s.push_str(&format!(",{v}"));
-        }
-        s.push_str(&format!(",{},{}\n", r.summary.stable, r.summary.pass));
+        s.push_str(&runs_row(r));
+        s.push('\n');
     }
     s
 }
 
 /// Parses a `runs.csv` back into (index, seed, metrics, stable, pass) records (parameter
-/// columns, if any, are skipped: metrics are found by name).
+/// columns, if any, are skipped: metrics are found by name). Strict: every row complete,
+/// every number a number, `stable` and `pass` `true` or `false`, no index twice; errors
+/// name the line (the caller adds the file).
 pub fn parse_runs_csv(text: &str) -> anyhow::Result<Vec<(usize, u64, Vec<Real>, bool, bool)>> {
     let mut out = Vec::new();
     let mut lines = text.lines();
     let header: Vec<&str> = lines
         .next()
-        .ok_or_else(|| anyhow::anyhow!("empty runs.csv"))?
+        .ok_or_else(|| anyhow::anyhow!("empty: no header"))?
         .split(',')
         .collect();
     let col = |name: &str| {
         header
             .iter()
             .position(|h| *h == name)
-            .ok_or_else(|| anyhow::anyhow!("runs.csv has no column {name}"))
+            .ok_or_else(|| anyhow::anyhow!("line 1: no column {name}"))
     };
     let mcols = METRICS
         .iter()
         .map(|m| col(m))
         .collect::<anyhow::Result<Vec<_>>>()?;
     let (cs, cp) = (col("stable")?, col("pass")?);
+    let mut seen = std::collections::HashSet::new();
     for (k, l) in lines.enumerate() {
+        let n = k + 2;
         let f: Vec<&str> = l.split(',').collect();
         if f.len() != header.len() {
-            anyhow::bail!(
-                "runs.csv line {}: {} fields, expected {}",
-                k + 2,
-                f.len(),
-                header.len()
-            );
+            anyhow::bail!("line {n}: {} fields, expected {}", f.len(), header.len());
         }
         let num = |s: &str| {
             s.parse::<Real>()
-                .map_err(|_| anyhow::anyhow!("runs.csv line {}: '{s}' is not a number", k + 2))
+                .map_err(|_| anyhow::anyhow!("line {n}: '{s}' is not a number"))
+        };
+        let flag = |s: &str, what: &str| match s {
+            "true" => Ok(true),
+            "false" => Ok(false),
+            _ => Err(anyhow::anyhow!(
+                "line {n}: {what} '{s}' is not true or false"
+            )),
         };
         let metrics = mcols
             .iter()
             .map(|&i| num(f[i]))
             .collect::<anyhow::Result<Vec<_>>>()?;
+        let index: usize = f[0]
+            .parse()
+            .map_err(|_| anyhow::anyhow!("line {n}: index '{}' is not a run index", f[0]))?;
+        if !seen.insert(index) {
+            anyhow::bail!("line {n}: run {index} appears twice");
+        }
+        let seed: u64 = f[1]
+            .parse()
+            .map_err(|_| anyhow::anyhow!("line {n}: seed '{}' is not a seed", f[1]))?;
         out.push((
-            f[0].parse()?,
-            f[1].parse()?,
+            index,
+            seed,
             metrics,
-            f[cs] == "true",
-            f[cp] == "true",
+            flag(f[cs], "stable")?,
+            flag(f[cp], "pass")?,
         ));
     }
     Ok(out)
@@ -292,15 +336,4 @@ pub fn parse_shard(s: &str) -> Result<(usize, usize), Error> {
         return Err(bad());
     }
     Ok((i, k))
-}
-
-/// Writes `runs.csv` and `summary.json` of the given rows (shard or whole batch);
-/// `complete`: every run of the batch (or shard) is in it.
-pub fn write_batch(out: &Path, csv: &str, complete: bool) -> anyhow::Result<serde_json::Value> {
-    let records = parse_runs_csv(csv)?;
-    let mut summary = batch_summary(&records);
-    summary["complete"] = complete.into();
-    write_atomic(&out.join("runs.csv"), csv)?;
-    write_json(&out.join("summary.json"), &summary)?;
-    Ok(summary)
 }

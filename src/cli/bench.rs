@@ -213,7 +213,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
             &urdf,
             jobs,
             None,
-            &|| {},
+            &|_| Ok(()),
         )?;
         Ok(a.mc_runs as f64 / t.elapsed().as_secs_f64())
     };

@@ -32,6 +32,9 @@ pub struct CompareArgs {
     /// Write the Rerun recording DIR/replay.rrd of both modes (`rerun` feature).
     #[arg(long)]
     pub replay: bool,
+    /// Replace what DIR holds (another scenario's comparison, a run, a batch).
+    #[arg(long)]
+    pub force: bool,
 }
 
 fn run_mode(
@@ -39,15 +42,28 @@ fn run_mode(
     urdf: &Path,
     mode: ContactMode,
     dir: &Path,
+    force: bool,
 ) -> anyhow::Result<Summary> {
     let mut sc = sc.clone();
     sc.contact = mode;
     let mut b = sim::build(&sc, urdf)?;
-    let d = RunDir::create(dir)?;
+    let d = RunDir::create(dir, &scenario::scenario_hash(&sc), force)?;
     d.write_scenario(&sc, urdf)?;
     let mut w = d.trace_writer(&trace_schema(&b))?;
     let r = sim::run::run(&mut b, Some(&mut w), |_| {})?;
     d.finish(Some(w), &r.summary)?;
+    if !r.summary.complete {
+        let (name, sig) = sim::stop_signal().unwrap_or(("a signal", 2));
+        return Err(Error::Interrupted(
+            sig,
+            format!(
+                "interrupted by {name} in the {} run: its trace is kept as {}/trace.csv.unfinished; no comparison written",
+                mode.as_str(),
+                dir.display()
+            ),
+        )
+        .into());
+    }
     Ok(r.summary)
 }
 
@@ -74,9 +90,47 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     if a.replay {
         super::replay::require_rerun(&out)?;
     }
-    std::fs::create_dir_all(&out)?;
-    let se = run_mode(&sc, &urdf, ContactMode::Engine, &out.join("engine"))?;
-    let sa = run_mode(&sc, &urdf, ContactMode::Analytic, &out.join("analytic"))?;
+    crate::output::make_dir(&out)?;
+    // the comparison owns its directory; compare.json (its manifest) goes first and comes last
+    let _lock = crate::output::lock_dir(&out)?;
+    let manifest = out.join("compare.json");
+    if !a.force {
+        if let Some(h) = std::fs::read_to_string(&manifest)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| v["scenario_hash"].as_str().map(String::from))
+        {
+            let here = scenario::scenario_hash(&sc);
+            if h != here {
+                return Err(Error::Input(format!(
+                    "{}: a comparison of another scenario (scenario_hash {h}, this one {here}): choose another --out, or --force to replace it",
+                    manifest.display()
+                ))
+                .into());
+            }
+        }
+    }
+    for f in ["compare.json", "compare.csv"] {
+        let p = out.join(f);
+        if p.exists() {
+            std::fs::remove_file(&p).at(&p, "removing the previous comparison")?;
+        }
+    }
+    sim::install_interrupt_handler();
+    let se = run_mode(
+        &sc,
+        &urdf,
+        ContactMode::Engine,
+        &out.join("engine"),
+        a.force,
+    )?;
+    let sa = run_mode(
+        &sc,
+        &urdf,
+        ContactMode::Analytic,
+        &out.join("analytic"),
+        a.force,
+    )?;
     let diff = side_by_side(
         &out.join("engine/trace.csv"),
         &out.join("analytic/trace.csv"),
@@ -89,7 +143,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         _ => serde_json::Value::Null,
     };
     let j = serde_json::json!({
-        "scenario": sc.name, "seed": sc.seed,
+        "scenario": sc.name, "seed": sc.seed, "scenario_hash": scenario::scenario_hash(&sc),
         "engine": se, "analytic": sa,
         "difference_engine_minus_analytic": {
             "t_cylinder_contact_s": d(se.t_cylinder_contact_s, sa.t_cylinder_contact_s),
@@ -106,7 +160,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     });
     write_json(&out.join("compare.json"), &j)?;
     if a.plot {
-        crate::report::figures::compare_figures(&out)?;
+        crate::figures::compare_figures(&out)?;
     }
     if a.replay {
         super::replay::write_recording(&out, &out.join("replay.rrd"), 1, a.quiet || a.json)?;

@@ -1,5 +1,6 @@
 //! Command-line interface: one small module a command, each `pub fn run(args) -> Result<()>`;
 //! only `main` turns errors into exit codes ([`crate::error`]).
+pub mod batch_run;
 pub mod bench;
 pub mod check;
 pub mod compare;
@@ -80,8 +81,13 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
         Command::Replay(a) => replay::run(a),
         Command::Check(a) => check::run(a),
         Command::Plot { dir } => {
-            let figs = crate::report::figures::plot_dir(&dir)
-                .map_err(|e| crate::error::Error::Input(format!("{e:#}")))?;
+            // what the figures read is input (exit 2); a figure that cannot be written is I/O
+            let figs = crate::figures::plot_dir(&dir).map_err(|e| {
+                match e.downcast::<crate::error::Error>() {
+                    Ok(x) => x,
+                    Err(e) => crate::error::Error::Input(format!("{e:#}")),
+                }
+            })?;
             println!(
                 "wrote {} in {} (.svg and .png)",
                 figs.join(", "),

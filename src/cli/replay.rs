@@ -30,13 +30,18 @@ pub fn require_rerun(dir: &Path) -> anyhow::Result<()> {
     }
 }
 
-/// Loads every run in `dir` (one, or a compare's two).
-pub fn load_runs(dir: &Path) -> anyhow::Result<Vec<Replay>> {
+/// Loads every run in `dir` (one, or a compare's two), each trace thinned to about
+/// `max_rows` rows.
+pub fn load_runs(dir: &Path, max_rows: usize) -> anyhow::Result<Vec<Replay>> {
     replay::run_dirs(dir)?
         .iter()
-        .map(|(label, d)| Replay::load(label, d))
+        .map(|(label, d)| Replay::load_at_most(label, d, max_rows))
         .collect()
 }
+
+/// Rows a still's curves and phases are drawn from: 20 000 (under 30 MB of trace; the curves
+/// are 1000 px wide).
+const STILL_ROWS: usize = 20_000;
 
 /// Writes the recording of `dir` to `out` and, unless `quiet`, prints one line about it.
 pub fn write_recording(dir: &Path, out: &Path, every: usize, quiet: bool) -> anyhow::Result<()> {
@@ -44,7 +49,7 @@ pub fn write_recording(dir: &Path, out: &Path, every: usize, quiet: bool) -> any
     if every == 0 {
         return Err(Error::Input("--every: must be at least 1".into()).into());
     }
-    let runs = load_runs(dir)?;
+    let runs = load_runs(dir, usize::MAX)?;
     #[cfg(feature = "rerun")]
     {
         let bytes = replay::rerun::write(&runs, out, every)?;
@@ -74,7 +79,7 @@ pub fn run(a: ReplayArgs) -> anyhow::Result<()> {
         require_rerun(&a.dir)?;
     }
     if let Some(outdir) = &a.stills {
-        let runs = load_runs(&a.dir)?;
+        let runs = load_runs(&a.dir, STILL_ROWS)?;
         let many = runs.len() > 1;
         for r in &runs {
             let files = crate::replay::stills::write_stills(r, outdir, many)?;

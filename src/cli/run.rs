@@ -36,6 +36,9 @@ pub struct RunArgs {
     /// Write the Rerun recording DIR/replay.rrd when the run ends (`rerun` feature).
     #[arg(long)]
     pub replay: bool,
+    /// Replace what DIR holds when it is another scenario's result or a batch.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(a: RunArgs) -> anyhow::Result<()> {
@@ -50,7 +53,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     if a.replay {
         super::replay::require_rerun(&out)?;
     }
-    let dir = RunDir::create(&out)?;
+    let dir = RunDir::create(&out, &scenario::scenario_hash(&sc), a.force)?;
     dir.write_scenario(&sc, &urdf)?;
     let mut trace = dir.trace_writer(&trace_schema(&built))?;
     let bar = super::progress_bar(
@@ -71,7 +74,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let s = &result.summary;
     dir.finish(Some(trace), s)?;
     if a.plot {
-        crate::report::figures::run_figures(&out)?;
+        crate::figures::run_figures(&out)?;
     }
     if a.replay {
         super::replay::write_recording(&out, &out.join("replay.rrd"), 1, a.quiet || a.json)?;
@@ -88,9 +91,12 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
 pub fn verdict(s: &crate::report::Summary) -> anyhow::Result<()> {
     let why = s.stop_reason.clone().unwrap_or_default();
     if !s.complete {
-        return Err(Error::Interrupted(format!(
-            "interrupted: {why} (trace and summary of what ran are written)"
-        ))
+        return Err(Error::Interrupted(
+            crate::sim::stop_signal().map_or(2, |s| s.1),
+            format!(
+                "{why}: what ran is kept (trace.csv.unfinished, summary.json with complete: false)"
+            ),
+        )
         .into());
     }
     if !s.stable {

@@ -1,7 +1,6 @@
 //! `erector sweep SWEEPFILE`: scenario keys varied over lists, grids or a Latin hypercube.
 use crate::batch;
 use crate::error::Error;
-use crate::output::write_json;
 use crate::sim;
 use clap::Args;
 use std::path::PathBuf;
@@ -26,6 +25,13 @@ pub struct SweepArgs {
     /// Draw the pass/fail map when done.
     #[arg(long)]
     pub plot: bool,
+    /// Keep the runs that finished in an earlier, stopped run of the same sweep and run only
+    /// the others.
+    #[arg(long)]
+    pub resume: bool,
+    /// Replace what DIR holds (another batch or a run's result); without it that is refused.
+    #[arg(long)]
+    pub force: bool,
 }
 
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
@@ -50,45 +56,53 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         .out
         .clone()
         .unwrap_or_else(|| PathBuf::from("results").join(&sw.name));
-    std::fs::create_dir_all(&out)?;
-    let jobs = super::jobs(a.jobs);
-    let bar = (!a.quiet && std::io::IsTerminal::is_terminal(&std::io::stderr()))
-        .then(|| indicatif::ProgressBar::new(list.len() as u64));
-    let done = || {
-        if let Some(b) = &bar {
-            b.inc(1);
-        }
-    };
-    let rows = batch::run_jobs(&list, &urdf, jobs, None, &done)?;
-    if let Some(b) = bar {
-        b.finish_and_clear();
+    // the batch is its points' scenarios: a change to the base file or a --set is a new batch
+    let mut hashes = String::new();
+    for j in &all {
+        hashes.push_str(&crate::scenario::scenario_hash(&j.scenario));
     }
-    let summary = batch::write_batch(
-        &out,
-        &batch::runs_csv(&rows, &pts.keys),
-        rows.iter().all(|r| r.summary.complete),
-    )?;
     let meta = serde_json::json!({
-        "kind": "sweep", "sweep": sw.name, "scenario_hash": format!("{:016x}", crate::scenario::fnv64(&std::fs::read_to_string(&a.sweep)?)),
+        "kind": "sweep", "sweep": sw.name,
+        "scenario_hash": format!("{:016x}", crate::scenario::fnv64(&hashes)),
         "seed": sw.seed, "runs": all.len(), "points": pts.points.len(), "runs_per_point": sw.runs_per_point,
-        "params": pts.keys, "shard": shard.0, "of": shard.1,
+        "params": pts.keys, "shard": shard.0, "of": shard.1, "traces": false,
     });
-    write_json(&out.join("batch.json"), &meta)?;
-    if a.plot {
-        crate::report::figures::sweep_figures(&out)?;
+    let done = super::batch_run::run(super::batch_run::BatchRun {
+        out: &out,
+        meta,
+        header: batch::runs_header(&pts.keys),
+        list,
+        urdf: &urdf,
+        jobs: super::jobs(a.jobs),
+        traces: false,
+        resume: a.resume,
+        force: a.force,
+        quiet: a.quiet,
+        label: format!("{} sweep", sw.name),
+    })?;
+    let summary = &done.summary;
+    if a.plot && done.present == done.expected {
+        crate::figures::sweep_figures(&out)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&summary)?);
+        println!("{}", serde_json::to_string_pretty(summary)?);
     } else if !a.quiet {
         println!(
-            "{} sweep: {} points x {} runs, {} stable, {} passed; wrote {}/runs.csv and summary.json",
+            "{} sweep: {} points x {} runs ({} in shard {}/{}), {} stable, {} passed; wrote {}/runs.csv and summary.json",
             sw.name,
             pts.points.len(),
             sw.runs_per_point,
+            done.present,
+            shard.0,
+            shard.1,
             summary["stable"],
             summary["passed"],
             out.display()
         );
+    }
+    // a sweep maps where the placement fails: failed points are its result, not an error
+    if done.present < done.expected {
+        return done.status(&out);
     }
     Ok(())
 }

@@ -18,7 +18,8 @@ pub struct ControlStatus {
     /// The controller's estimate of the segment pose (W).
     pub p_WT: V3,
     pub R_WT: Matrix3<Real>,
-    /// Sensed wrench on the segment in C (about T): [f; τ].
+    /// Sensed wrench on the segment in C, about the control point (`controller.control_point`:
+    /// T, or the leading face centre): [f; τ].
     pub wrench_C: [Real; 6],
     /// Resolved acceleration in C.
     pub a_C: [Real; 6],

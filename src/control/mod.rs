@@ -67,9 +67,9 @@ struct Terms {
 
 /// The sensed wrench at one update, moved to T.
 struct Sensed {
-    /// Force in W and torque about T in W.
+    /// Force in W and torque about the control point F (W): T, or the leading face centre.
     f_W: V3,
-    t_T: V3,
+    t_F: V3,
     /// The same in C, `[f; τ]`.
     F_C: Vector6<Real>,
     held: bool,
@@ -186,16 +186,16 @@ impl Controller {
         &self.status
     }
 
-    /// Stage 2b: the supervised F/T reading, moved to T (W) and into C.
+    /// Stage 2b: the supervised F/T reading, moved to the control point F (W) and into C.
     fn sense_wrench(&mut self, m: &Measurements, x: &Terms, R_WC: &Matrix3<Real>) -> Sensed {
         let held = self.ft.check(&m.ft);
         let f_W = x.R_WS * self.ft.force_S;
-        let t_T = x.R_WS * self.ft.torque_S + (x.p_S - x.p_F).cross(&f_W);
+        let t_F = x.R_WS * self.ft.torque_S + (x.p_S - x.p_F).cross(&f_W);
         let rc = R_WC.transpose();
-        let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_T).iter()).copied());
+        let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_F).iter()).copied());
         Sensed {
             f_W,
-            t_T,
+            t_F,
             F_C,
             held,
         }
@@ -355,7 +355,7 @@ impl Controller {
         let u =
             linearization::resolved_acceleration(&x.J, &(a_W - x.jdqd), damped, c.damping_lambda);
         self.model.friction(qd, &mut self.fric);
-        let F_W = Vector6::new(w.f_W.x, w.f_W.y, w.f_W.z, w.t_T.x, w.t_T.y, w.t_T.z);
+        let F_W = Vector6::new(w.f_W.x, w.f_W.y, w.f_W.z, w.t_F.x, w.t_F.y, w.t_F.z);
         let fric = std::array::from_fn(|k| self.fric[self.free[k]]);
         let tau6 = linearization::joint_efforts(&x.D, &u, &x.J, &F_W, &x.bias, &fric);
         let mut saturated = false;

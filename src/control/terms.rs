@@ -2,7 +2,7 @@
 //! constraint frame from the tips that act.
 use super::{Controller, Terms};
 use crate::dynamics::{jacobian, kinematics};
-use crate::scene::{constraint_frame, tip_can_act};
+use crate::scene::acting_constraint_frame;
 use crate::Real;
 use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
 
@@ -52,18 +52,12 @@ impl Controller {
     /// strokes and the cylinder geometry place; from every tip if none does.
     pub(super) fn constraint_frame(&mut self, strokes: &[Real], x: &Terms) -> (V3, Matrix3<Real>) {
         self.setup.cylinders.tips_into(strokes, &mut self.tips_W);
-        self.acting_W.clear();
-        for p in &self.tips_W {
-            let p_T = x.R_WT.transpose() * (p - x.p_T);
-            if tip_can_act(&self.setup.sector, &p_T) {
-                self.acting_W.push(*p);
-            }
-        }
-        let tips = if self.acting_W.is_empty() {
-            &self.tips_W
-        } else {
-            &self.acting_W
-        };
-        constraint_frame(tips, &x.p_T)
+        acting_constraint_frame(
+            &self.setup.sector,
+            &self.tips_W,
+            &x.p_T,
+            &x.R_WT,
+            &mut self.acting_W,
+        )
     }
 }

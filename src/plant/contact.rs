@@ -125,6 +125,8 @@ impl Environment {
         self.sources[0] = ring.finish();
         for s in 0..self.acting.len() {
             let k = self.acting[s];
+            // user forces persist in rapier: last step's reaction goes whether or not it touches
+            plant.world.bodies[self.tips[k].body].reset_forces(false);
             let mut acc = Accum::default();
             let tip_near = self.near(plant, self.tips[k].collider);
             if let Some((delta, n_out, q)) = tip_near
@@ -136,9 +138,7 @@ impl Environment {
                 let fnorm = normal_force(a.law, &a.tips, delta, -vrel.dot(&n_out));
                 let f = n_out * fnorm + friction(a.friction, fnorm, &vrel, &n_out);
                 acc.add(q, f, delta);
-                let tb = self.tips[k].body;
-                plant.world.bodies[tb].reset_forces(false);
-                plant.world.bodies[tb].add_force(v(&-f), false);
+                plant.world.bodies[self.tips[k].body].add_force(v(&-f), false);
             }
             self.sources[1 + s] = acc.finish();
         }

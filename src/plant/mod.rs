@@ -202,6 +202,15 @@ impl Truth<'_> {
         self.tip_position(a).y - c.p0_W.y
     }
 
+    /// The force the plant applied to acting tip `a`'s body over the last step (W): in
+    /// analytic contact the reaction of the tip's contact force, zero without contact (a
+    /// rapier user force persists until reset); in engine contact zero (the solver's own).
+    pub fn tip_applied_force(&self, a: usize) -> V3 {
+        let b = self.p.env.tips[self.p.env.acting[a]].body;
+        let f = self.p.mb.world.bodies[b].user_force();
+        V3::new(f.x, f.y, f.z)
+    }
+
     /// Acting cylinder `a`'s own force (N, from its motor impulse over the last step).
     pub fn cylinder_force(&self, a: usize) -> Real {
         self.p.env.tips[self.p.env.acting[a]].cylinder_force_n

@@ -57,8 +57,8 @@ pub(crate) fn n0(x: Real) -> String {
     format!("{:.0}", if x.abs() < 0.5 { 0.0 } else { x })
 }
 
-pub(super) fn err<E: std::fmt::Debug>(e: E) -> anyhow::Error {
-    anyhow::anyhow!("drawing failed: {e:?}")
+pub(super) fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
+    anyhow::anyhow!("drawing failed: {e}")
 }
 
 /// A face to paint: its points (W) and base colour.

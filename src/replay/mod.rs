@@ -69,15 +69,30 @@ pub(crate) fn iso(x: &Xform) -> Iso {
 /// The run directories under `dir`: `dir` itself when it holds a `trace.csv` (a `run`), or
 /// its `engine/` and `analytic/` (a `compare`), labelled by contact mode.
 pub fn run_dirs(dir: &Path) -> anyhow::Result<Vec<(String, PathBuf)>> {
-    if dir.join("trace.csv").is_file() {
+    let is_run = |d: &Path| {
+        [
+            "summary.json",
+            "trace.csv",
+            "trace.csv.unfinished",
+            "trace.csv.partial",
+        ]
+        .iter()
+        .any(|f| d.join(f).is_file())
+    };
+    if is_run(dir) {
+        // a finished run only: its manifest checked against the files beside it
+        crate::output::check_run_dir(dir)?;
         let label = summary_contact(dir).unwrap_or_else(|| "run".into());
         return Ok(vec![(label, dir.to_path_buf())]);
     }
     let both: Vec<(String, PathBuf)> = ["engine", "analytic"]
         .iter()
         .map(|m| (m.to_string(), dir.join(m)))
-        .filter(|(_, d)| d.join("trace.csv").is_file())
+        .filter(|(_, d)| is_run(d))
         .collect();
+    for (_, d) in &both {
+        crate::output::check_run_dir(d)?;
+    }
     if both.is_empty() {
         if !dir.is_dir() {
             return Err(input(format!("{}: no such directory", dir.display())));
@@ -141,6 +156,12 @@ pub struct Replay {
 impl Replay {
     /// Loads the run in `dir` (its `scenario.toml` and `trace.csv`).
     pub fn load(label: &str, dir: &Path) -> anyhow::Result<Replay> {
+        Replay::load_at_most(label, dir, usize::MAX)
+    }
+
+    /// As [`Self::load`], the trace thinned to about `max_rows` rows (for stills: memory
+    /// bounded by the figure, not by the trace).
+    pub fn load_at_most(label: &str, dir: &Path, max_rows: usize) -> anyhow::Result<Replay> {
         let sc_path = dir.join("scenario.toml");
         if !sc_path.is_file() {
             return Err(input(format!(
@@ -171,7 +192,7 @@ impl Replay {
         kinematics::forward_kinematics(&model, &mut data, &q);
         let X_WT0 = iso(&kinematics::frame_pose(&model, &data, segment_frame));
         let layout = Layout::new(&sc, &X_WT0);
-        let trace = Trace::read(&dir.join("trace.csv"))?;
+        let trace = Trace::read_at_most(&dir.join("trace.csv"), max_rows)?;
         let n_tips = trace.n_tips();
         if n_tips != layout.acting().count() || trace.schema.joints.len() != model.nq() {
             return Err(input(format!(

@@ -337,9 +337,6 @@ pub fn write(runs: &[Replay], out: &Path, every: usize) -> anyhow::Result<u64> {
     rec.flush_blocking()?;
     let bytes = storage.drain_as_bytes()?;
     drop(rec);
-    let tmp = out.with_extension("rrd.partial");
-    std::fs::write(&tmp, &bytes)
-        .map_err(|e| anyhow::anyhow!("{}: cannot write: {e}", tmp.display()))?;
-    std::fs::rename(&tmp, out)?;
+    crate::output::write_atomic(out, &bytes)?;
     Ok(bytes.len() as u64)
 }

@@ -8,6 +8,7 @@
 //! with the sample marked.
 use super::draw2d::*;
 use super::{Replay, Snapshot};
+use crate::error::IoContext;
 use crate::Real;
 use nalgebra::Vector3;
 use plotters::coord::Shift;
@@ -265,15 +266,14 @@ pub fn render(r: &Replay, row: usize, phase: &str, path: &Path) -> anyhow::Resul
         curves(&bottom_r, r, s.t_s)?;
         root.present().map_err(err)?;
     }
-    std::fs::rename(&tmp, path)?;
+    std::fs::rename(&tmp, path).at(path, "renaming into place")?;
     Ok(())
 }
 
 /// Writes `replay_<phase>.png` (or `replay_<label>_<phase>.png` when `prefix_label`) for the
 /// free, tips and ring phases of the run into `out`. Returns the files written.
 pub fn write_stills(r: &Replay, out: &Path, prefix_label: bool) -> anyhow::Result<Vec<PathBuf>> {
-    std::fs::create_dir_all(out)
-        .map_err(|e| anyhow::anyhow!("{}: cannot create the directory: {e}", out.display()))?;
+    crate::output::make_dir(out)?;
     let mut files = Vec::new();
     for (phase, row) in r.phase_rows() {
         let name = if prefix_label {
@@ -282,7 +282,15 @@ pub fn write_stills(r: &Replay, out: &Path, prefix_label: bool) -> anyhow::Resul
             format!("replay_{phase}.png")
         };
         let p = out.join(name);
-        render(r, row, phase, &p)?;
+        // plotters reports a failed write as a drawing error: an I/O failure naming the file
+        render(r, row, phase, &p).map_err(|e| match e.downcast::<crate::error::Error>() {
+            Ok(x) => x,
+            Err(e) => crate::error::Error::io(
+                &p,
+                "writing the still",
+                std::io::Error::other(e.to_string()),
+            ),
+        })?;
         files.push(p);
     }
     Ok(files)

@@ -1,7 +1,5 @@
 //! Run metrics (docs/DESIGN.md §8), accumulated sample by sample (nothing buffered), the pass
 //! criteria, and the summary written to `summary.json`.
-pub mod figures;
-pub mod plot;
 
 use crate::Real;
 
@@ -98,6 +96,9 @@ pub struct Summary {
     pub face_gap_max_after_flush_m: Option<Real>,
     #[serde(default)]
     pub t_ring_lost_s: Option<Real>,
+    /// Rows of the run's `trace.csv` (the manifest readers check it against), when written.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub trace_rows: Option<usize>,
 }
 
 /// Streaming accumulator of the §8 metrics.
@@ -127,8 +128,8 @@ pub struct Metrics {
     pub impact_impulse: Option<Real>,
     last_t: Option<Real>,
     last_excursion: Option<Real>,
-    /// The last second: sensed C.y force and ring force spread (contact noise in the hold).
-    fy_final_w: Welford,
+    /// The last second's ring force spread (contact noise in the hold; the sensed C.y force's
+    /// is `fy_final`'s).
     ring_final: Welford,
     /// After flush: the largest face angle and gap, and when the ring was lost (its force
     /// under 1 N for 0.1 s in a row), if it was.
@@ -253,7 +254,6 @@ impl Metrics {
             }
         }
         if s.t > s.t_end - 1.0 {
-            self.fy_final_w.push(s.sensor_fy);
             self.ring_final.push(s.ring_force_n);
         }
         self.last_t = Some(s.t);
@@ -381,11 +381,12 @@ impl Summary {
             tip_impact_peak_n: m.impact_peak,
             tip_impact_settle_s: m.impact_settle(),
             tip_impact_impulse_n_s: m.impact_impulse,
-            force_y_final_std_n: m.fy_final_w.std(),
+            force_y_final_std_n: m.fy_final.std(),
             ring_force_final_std_n: m.ring_final.std(),
             face_angle_max_after_flush_rad: m.face_angle_max_after_flush,
             face_gap_max_after_flush_m: m.face_gap_max_after_flush,
             t_ring_lost_s: m.t_ring_lost,
+            trace_rows: None,
         }
     }
 }

@@ -121,12 +121,17 @@ pub struct Sim {
     /// without a limit, `max_joint_speed` (rad/s or m/s).
     pub speed_limit_factor: Real,
     pub max_joint_speed: Real,
+    /// Health: stop if a contact source's force exceeds this (N): ten times the 2 t
+    /// segment's weight; the paper run's largest is the tips' 4.4 kN impact.
+    pub max_contact_force_n: Real,
     /// Rapier's contact recycling (reuse a pair's manifold, its normal frozen, while the pair
-    /// moved less than 5 cm relative): off by default, since a slowly turning segment kept
-    /// the tips' contact normals of the moment they touched (see results/convergence/).
+    /// moved less than `contact_recycle_distance_m` relative). Off by default; at rapier's
+    /// 5 cm a slowly turning segment kept the tips' contact normals of the moment they
+    /// touched. `paper.toml` turns it on at 2 mm, where it agrees with no recycling at a
+    /// quarter of the cost (results/convergence/).
     pub contact_recycling: bool,
     /// The relative motion (m, translation plus rotation arc) below which a recycled pair
-    /// keeps its manifold (rapier's default 0.05).
+    /// keeps its manifold (default rapier's 0.05).
     pub contact_recycle_distance_m: Real,
     /// Parry's spatial coherence: keep a manifold (its normal frozen in the shapes' frames)
     /// while the pair turned less than 1° and its points moved less than 1 mm. On by
@@ -152,6 +157,7 @@ impl Default for Sim {
             allowed_penetration_m: 0.0005,
             speed_limit_factor: 2.0,
             max_joint_speed: 5.0,
+            max_contact_force_n: 2.0e5,
             contact_recycling: false,
             contact_recycle_distance_m: 0.05,
             contact_clustering: true,

@@ -7,7 +7,28 @@ use std::path::Path;
 /// Checks values that must be positive, ordered or finite.
 pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
-    let positive: [(&str, f64); 17] = [
+    // r2_m follows from it: a bad thickness is named as itself
+    if let Some(th) = sc.segment.thickness_m {
+        if !(th.is_finite() && th > 0.0 && th <= 100.0) {
+            return e("segment.thickness_m", th, "finite, > 0 and <= 100");
+        }
+    }
+    let positive: [(&str, f64); 23] = [
+        ("sim.max_contact_force_n", sc.sim.max_contact_force_n),
+        ("sim.contact_damping_ratio", sc.sim.contact_damping_ratio),
+        (
+            "sim.dynamic_contact_natural_frequency_hz",
+            sc.sim.dynamic_contact_natural_frequency_hz,
+        ),
+        (
+            "sim.dynamic_contact_damping_ratio",
+            sc.sim.dynamic_contact_damping_ratio,
+        ),
+        ("sim.allowed_penetration_m", sc.sim.allowed_penetration_m),
+        (
+            "sim.contact_recycle_distance_m",
+            sc.sim.contact_recycle_distance_m,
+        ),
         ("sim.dt_s", sc.sim.dt_s),
         ("sim.t_end_s", sc.sim.t_end_s),
         ("sim.max_joint_speed", sc.sim.max_joint_speed),
@@ -36,7 +57,22 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     }
     // physical ranges: beyond them the geometry degenerates in floating point (found by
     // tests/fuzz_inputs.rs: w_m = 1e308 made an empty convex hull)
-    let bounded: [(&str, f64, f64); 13] = [
+    let bounded: [(&str, f64, f64); 16] = [
+        (
+            "sim.allowed_penetration_m",
+            sc.sim.allowed_penetration_m,
+            0.1,
+        ),
+        (
+            "sim.contact_recycle_distance_m",
+            sc.sim.contact_recycle_distance_m,
+            1.0,
+        ),
+        (
+            "sim.dynamic_contact_natural_frequency_hz",
+            sc.sim.dynamic_contact_natural_frequency_hz,
+            1e5,
+        ),
         ("segment.r1_m", sc.segment.r1_m, 100.0),
         ("segment.r2_m", sc.segment.r2_m, 100.0),
         ("segment.w_m", sc.segment.w_m, 100.0),
@@ -60,6 +96,18 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
             return e(k, v, &format!("within ±{hi}"));
         }
     }
+    // relative bounds of the controller's model error (paper §3.7): a factor 1 ± bound must
+    // stay positive, or a mass or a length of the model turns zero or negative
+    let me = &sc.model_error.spec;
+    for (k, v) in [
+        ("model_error.mass", me.mass),
+        ("model_error.inertia", me.inertia),
+        ("model_error.length", me.length),
+    ] {
+        if !(v.is_finite() && (0.0..1.0).contains(&v)) {
+            return e(k, v, "in [0, 1) (a relative bound: the factors are 1 ± it)");
+        }
+    }
     if sc.segment.pieces > 1000 {
         return Err(err(
             file,
@@ -78,6 +126,24 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     }
     if sc.segment.pieces == 0 {
         return Err(err(file, "segment.pieces = 0: must be >= 1"));
+    }
+    // the ring: 1 to 64 segments (real rings have 5-10), each a sector of positive arc
+    let n = sc.ring.segments;
+    if !(1..=64).contains(&n) {
+        return Err(err(file, format!("ring.segments = {n}: must be in 1..=64")));
+    }
+    let r_mean = (sc.segment.r1_m + sc.segment.r2_m) / 2.0;
+    let pitch_arc = std::f64::consts::TAU / n as f64 * r_mean;
+    if !(sc.ring.joint_gap_m >= 0.0 && sc.ring.joint_gap_m < 0.5 * pitch_arc) {
+        return e(
+            "ring.joint_gap_m",
+            sc.ring.joint_gap_m,
+            &format!(
+                "in [0, {:.4}) (half a ring segment's arc at the mean radius, {} segments)",
+                0.5 * pitch_arc,
+                n
+            ),
+        );
     }
     let c = &sc.controller;
     if !(c.dob_hz.is_finite() && c.dob_hz >= 0.0 && c.dob_hz <= c.rate_hz / 20.0) {

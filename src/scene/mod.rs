@@ -122,7 +122,7 @@ pub fn ring(ring: &Ring, seg: &Sector, pieces: usize, q0: Real, X_WT0: &Iso) -> 
         phi: 0.0,
         w: ring.width_m,
     };
-    let n = ring.segments.max(1);
+    let n = ring.segments;
     let pitch = std::f64::consts::TAU / n as Real;
     let r_mean = (seg.r1 + seg.r2) / 2.0;
     let gap = ring.joint_gap_m / r_mean;
@@ -271,6 +271,30 @@ impl Layout {
 /// stroke is used, then hold.
 pub fn stroke_command(c: &Cylinders, t: Real) -> Real {
     (c.speed_m_s * (t - c.start_s)).clamp(0.0, c.stroke_m)
+}
+
+/// C from the tips that act on a segment at (`p_T`, `R_WT`) by eq. (7)-(8), or from every
+/// tip if none does: the one rule of the controller and the metrics. `acting` is scratch
+/// (reserved by the caller: no allocation per sample).
+pub fn acting_constraint_frame(
+    sector: &Sector,
+    tips_W: &[Vector3<Real>],
+    p_T: &Vector3<Real>,
+    R_WT: &Matrix3<Real>,
+    acting: &mut Vec<Vector3<Real>>,
+) -> (Vector3<Real>, Matrix3<Real>) {
+    acting.clear();
+    for p in tips_W {
+        if tip_can_act(sector, &(R_WT.transpose() * (p - p_T))) {
+            acting.push(*p);
+        }
+    }
+    let tips = if acting.is_empty() {
+        tips_W
+    } else {
+        &acting[..]
+    };
+    constraint_frame(tips, p_T)
 }
 
 /// The constraint frame C (paper Fig. 7): origin at the midpoint of the acting tips, y along

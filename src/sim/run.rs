@@ -99,6 +99,11 @@ impl<'a> Runner<'a> {
         Ok(true)
     }
 
+    /// The measurements the controller was handed at the last sample.
+    pub fn measurements(&self) -> &crate::sensor::Measurements {
+        &self.lp.meas
+    }
+
     /// The plant, read-only, between steps.
     pub fn plant(&self) -> &crate::plant::Plant {
         &self.lp.b.plant
@@ -114,8 +119,9 @@ impl<'a> Runner<'a> {
         let stable = self.stop.is_none();
         let mut stop = self.stop;
         if self.interrupted {
+            let (name, _) = super::stop_signal().unwrap_or(("SIGINT", 2));
             stop = Some(format!(
-                "interrupted (Ctrl-C) at t = {:.3} s",
+                "interrupted ({name}) at t = {:.3} s",
                 self.steps as Real * self.dt
             ));
         }

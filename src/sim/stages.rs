@@ -6,7 +6,7 @@ use crate::control::Controller;
 use crate::model::Iso;
 use crate::report::{FinalState, Metrics, Sample};
 use crate::scenario::fault_bits;
-use crate::scene::constraint_frame;
+use crate::scene::acting_constraint_frame;
 use crate::sensor::{Encoders, FtSensor, Measurements, StrokeSensors};
 use crate::trace::{Mode, Record, SourceRecord, Status, TraceWriter};
 use crate::Real;
@@ -35,6 +35,7 @@ pub(super) struct Loop<'a> {
     pub(super) sources: Vec<SourceRecord>,
     pub(super) cylinders: Vec<(Real, Real)>,
     pub(super) tips_W: Vec<V3>,
+    pub(super) acting_W: Vec<V3>,
     /// Free joints (checked for health; locked ones do not move).
     pub(super) free: Vec<usize>,
     pub(super) dt_ctrl: Real,
@@ -65,6 +66,7 @@ impl<'a> Loop<'a> {
             sources: vec![SourceRecord::default(); 1 + n_tips],
             cylinders: vec![(0.0, 0.0); n_tips],
             tips_W: vec![V3::zeros(); n_tips],
+            acting_W: Vec::with_capacity(n_tips),
             free,
             dt_ctrl: sc.sim.dt_s * every as Real,
             ctrl,
@@ -114,7 +116,14 @@ impl<'a> Loop<'a> {
         for (a, p) in self.tips_W.iter_mut().enumerate() {
             *p = truth.tip_position(a);
         }
-        let (_, r_wc) = constraint_frame(&self.tips_W, &x_wt.translation.vector);
+        // the tips that act by eq. (7)-(8) on the true pose, as the controller's rule
+        let (_, r_wc) = acting_constraint_frame(
+            &truth.layout().sector,
+            &self.tips_W,
+            &x_wt.translation.vector,
+            &x_wt.rotation.to_rotation_matrix().into_inner(),
+            &mut self.acting_W,
+        );
         let ft = &self.meas.ft;
         let r_ws = x_ws.rotation.to_rotation_matrix();
         let fc = r_wc.transpose() * (r_ws * ft.force_S);
@@ -254,6 +263,21 @@ impl<'a> Loop<'a> {
                     qd[k],
                 ));
             }
+        }
+        let truth = self.b.plant.truth();
+        if let Some((i, s)) = (truth.sources().iter().enumerate())
+            .find(|(_, s)| !(s.force_W.norm() <= sim.max_contact_force_n))
+        {
+            let what = if i == 0 {
+                "the ring".to_string()
+            } else {
+                format!("tip {}", i - 1)
+            };
+            return Some(format!(
+                "runaway contact: {what}'s force {:.0} N > sim.max_contact_force_n {} (t = {t:.3} s)",
+                s.force_W.norm(),
+                sim.max_contact_force_n
+            ));
         }
         None
     }

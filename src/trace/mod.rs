@@ -8,3 +8,23 @@ pub mod writer;
 pub use reader::Trace;
 pub use schema::{Columns, JointUnit, Mode, Record, Schema, SourceRecord, Status};
 pub use writer::TraceWriter;
+
+use crate::error::{IoContext, Result};
+use std::path::Path;
+
+/// Data rows of a CSV file: its complete lines after the header, counted in 64 KiB
+/// chunks (no line is held).
+pub fn count_rows(path: &Path) -> Result<usize> {
+    use std::io::Read;
+    let mut f = std::fs::File::open(path).at(path, "opening")?;
+    let mut buf = vec![0u8; 1 << 16];
+    let mut n = 0usize;
+    loop {
+        let k = f.read(&mut buf).at(path, "reading")?;
+        if k == 0 {
+            break;
+        }
+        n += buf[..k].iter().filter(|&&b| b == b'\n').count();
+    }
+    Ok(n.saturating_sub(1))
+}

@@ -18,20 +18,22 @@ pub struct TraceReader {
     pub header: Vec<String>,
     pub schema: Schema,
     pub cols: Columns,
-    lines: std::io::Lines<BufReader<std::fs::File>>,
+    input: BufReader<std::fs::File>,
+    line: String,
     line_no: usize,
+    last_t: Real,
 }
 
 impl TraceReader {
     pub fn open(path: &Path) -> Result<TraceReader> {
         let f = std::fs::File::open(path).at(path, "opening the trace")?;
-        let mut lines = BufReader::new(f).lines();
-        let first = lines
-            .next()
-            .transpose()
-            .at(path, "reading the trace")?
-            .ok_or_else(|| bad(path, "empty file: no header".into()))?;
-        let header: Vec<String> = first.split(',').map(String::from).collect();
+        let mut input = BufReader::new(f);
+        let mut first = String::new();
+        input.read_line(&mut first).at(path, "reading the trace")?;
+        if first.is_empty() {
+            return Err(bad(path, "empty file: no header".into()));
+        }
+        let header: Vec<String> = first.trim_end().split(',').map(String::from).collect();
         let schema = Schema::of_header(&header).ok_or_else(|| {
             bad(
                 path,
@@ -47,19 +49,33 @@ impl TraceReader {
             header,
             schema,
             cols,
-            lines,
+            input,
+            line: String::new(),
             line_no: 1,
+            last_t: Real::NEG_INFINITY,
         })
     }
 
-    /// Reads the next row into `row` (the `mode` cell as NaN); `None` at the end.
+    /// Reads the next row into `row` (the `mode` cell as NaN); `None` at the end. A row
+    /// must end its line (the writer ends every one), and time must increase.
     pub fn next_row(&mut self, row: &mut Vec<Real>) -> Result<Option<Mode>> {
-        let Some(line) = self.lines.next() else {
+        self.line.clear();
+        let got = self
+            .input
+            .read_line(&mut self.line)
+            .at(&self.path, "reading the trace")?;
+        if got == 0 {
             return Ok(None);
-        };
-        let line = line.at(&self.path, "reading the trace")?;
+        }
         self.line_no += 1;
         let n = self.line_no;
+        let Some(line) = self.line.strip_suffix('\n') else {
+            return Err(bad(
+                &self.path,
+                format!("line {n}: cut (the file ends inside a row)"),
+            ));
+        };
+        let line = line.strip_suffix('\r').unwrap_or(line);
         row.clear();
         let mut mode = None;
         for (i, cell) in line.split(',').enumerate() {
@@ -101,6 +117,17 @@ impl TraceReader {
                 ),
             ));
         }
+        let t = row[self.cols.t];
+        if !(t > self.last_t) {
+            return Err(bad(
+                &self.path,
+                format!(
+                    "line {n}: time {t} s after {} s: rows out of order (a spliced trace)",
+                    self.last_t
+                ),
+            ));
+        }
+        self.last_t = t;
         Ok(mode)
     }
 }
@@ -119,12 +146,37 @@ pub struct Trace {
 
 impl Trace {
     pub fn read(path: &Path) -> Result<Trace> {
+        Trace::read_at_most(path, usize::MAX)
+    }
+
+    /// The trace with at most about `max_rows` rows kept (every k-th, and the last), every
+    /// row still validated: memory bounded by what is drawn, not by the trace.
+    pub fn read_at_most(path: &Path, max_rows: usize) -> Result<Trace> {
+        let every = if max_rows == usize::MAX {
+            1
+        } else {
+            crate::trace::count_rows(path)?
+                .div_ceil(max_rows.max(1))
+                .max(1)
+        };
         let mut r = TraceReader::open(path)?;
         let mut rows = Vec::new();
         let mut modes = Vec::new();
         let mut row = Vec::new();
+        let (mut k, mut last, mut last_mode) = (0usize, Vec::new(), None);
         while let Some(m) = r.next_row(&mut row)? {
-            rows.push(row.clone());
+            if k % every == 0 {
+                rows.push(row.clone());
+                modes.push(m);
+                last_mode = None;
+            } else {
+                last.clone_from(&row);
+                last_mode = Some(m);
+            }
+            k += 1;
+        }
+        if let Some(m) = last_mode {
+            rows.push(last);
             modes.push(m);
         }
         let index = r

@@ -6,7 +6,7 @@
 //! | joints | `q{k}_{rad,m}`, `qd{k}_{rad,m}_s`, `tau{k}_{nm,n}` for every joint (truth; efforts commanded) |
 //! | segment pose | `seg_{x,y,z}_m`, `seg_rot{x,y,z}_rad` (truth; rotation vector of `R_WT(t) R_WT(0)ᵀ`) |
 //! | estimate | `est_*`, as `seg_*`, the controller's own forward kinematics |
-//! | sensed wrench | `sensor_C_{fx,fy,fz}_n`, `sensor_C_{tx,ty,tz}_nm` (in C, about T) |
+//! | sensed wrench | `sensor_C_{fx,fy,fz}_n`, `sensor_C_{tx,ty,tz}_nm` (in C, about the control point: T, or the leading face centre with `controller.control_point = "leading_face"`) |
 //! | contact sources | `{ring,tip0,..}_{fx,fy,fz}_n`, `_{px,py,pz}_m`, `_pen_m` (force on the segment, W) |
 //! | cylinders | `cyl{k}_stroke_m`, `cyl{k}_force_n` per acting cylinder |
 //! | selection | `S_{x,y,z,rx,ry,rz}` |

@@ -47,10 +47,10 @@ fn draw<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    root.fill(&WHITE).map_err(|e| anyhow::anyhow!("{e}"))?;
     let root = root
         .titled(title, ("sans-serif", 24))
-        .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+        .map_err(|e| anyhow::anyhow!("{e}"))?;
     let areas = root.split_evenly((panels.len(), 1));
     for (area, p) in areas.iter().zip(panels) {
         let ((x0, x1), (y0, y1)) = bounds(p);
@@ -60,21 +60,21 @@ where
             .x_label_area_size(36)
             .y_label_area_size(70)
             .build_cartesian_2d(x0..x1, y0..y1)
-            .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
         chart
             .configure_mesh()
             .x_desc(&p.x_label)
             .y_desc(&p.y_label)
             .label_style(("sans-serif", 12))
             .draw()
-            .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+            .map_err(|e| anyhow::anyhow!("{e}"))?;
         let mut k = 0;
         for s in &p.series {
             if s.faint {
                 let c = Palette99::pick(k).mix(0.35);
                 chart
                     .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(1)))
-                    .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+                    .map_err(|e| anyhow::anyhow!("{e}"))?;
                 k += 1;
                 continue;
             }
@@ -82,7 +82,7 @@ where
             k += 1;
             chart
                 .draw_series(LineSeries::new(s.points.iter().copied(), c.stroke_width(1)))
-                .map_err(|e| anyhow::anyhow!("{e:?}"))?
+                .map_err(|e| anyhow::anyhow!("{e}"))?
                 .label(s.name.clone())
                 .legend(move |(x, y)| {
                     PathElement::new(vec![(x, y), (x + 18, y)], c.stroke_width(2))
@@ -95,10 +95,10 @@ where
                 .border_style(BLACK)
                 .label_font(("sans-serif", 12))
                 .draw()
-                .map_err(|e| anyhow::anyhow!("{e:?}"))?;
+                .map_err(|e| anyhow::anyhow!("{e}"))?;
         }
     }
-    root.present().map_err(|e| anyhow::anyhow!("{e:?}"))?;
+    root.present().map_err(|e| anyhow::anyhow!("{e}"))?;
     Ok(())
 }
 
@@ -110,14 +110,26 @@ pub fn figure(stem: &Path, title: &str, panels: &[Panel]) -> anyhow::Result<()> 
         SVGBackend::new(&svg, (1000, h)).into_drawing_area(),
         title,
         panels,
-    )?;
+    )
+    .map_err(|e| drawing_failed(&svg, e))?;
     let png = stem.with_extension("png");
     draw(
         BitMapBackend::new(&png, (1000, h)).into_drawing_area(),
         title,
         panels,
-    )?;
+    )
+    .map_err(|e| drawing_failed(&png, e))?;
     Ok(())
+}
+
+/// A figure that could not be written: an I/O failure naming the file (exit 74).
+pub fn drawing_failed(path: &Path, e: anyhow::Error) -> anyhow::Error {
+    crate::error::Error::io(
+        path,
+        "writing the figure",
+        std::io::Error::other(e.to_string()),
+    )
+    .into()
 }
 
 /// Columns of a trace by name, decimated to about `max_points` rows (every N-th row),
@@ -127,12 +139,7 @@ pub fn read_columns(
     names: &[&str],
     max_points: usize,
 ) -> anyhow::Result<HashMap<String, Vec<f64>>> {
-    let rows = {
-        use std::io::BufRead;
-        let f =
-            std::fs::File::open(path).map_err(|e| anyhow::anyhow!("{}: {e}", path.display()))?;
-        std::io::BufReader::new(f).lines().count().saturating_sub(1)
-    };
+    let rows = crate::trace::count_rows(path)?;
     let mut r = crate::trace::reader::TraceReader::open(path)?;
     let idx: Vec<(String, usize)> = names
         .iter()
@@ -156,6 +163,13 @@ pub fn read_columns(
             }
         }
         k += 1;
+    }
+    if k == 0 {
+        return Err(crate::error::Error::input(format!(
+            "{}: a header and no rows",
+            path.display()
+        ))
+        .into());
     }
     Ok(out)
 }
@@ -189,7 +203,7 @@ pub fn draw_map<DB: DrawingBackend>(
 where
     DB::ErrorType: 'static,
 {
-    let er = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e:?}");
+    let er = |e: DrawingAreaErrorKind<DB::ErrorType>| anyhow::anyhow!("{e}");
     root.fill(&WHITE).map_err(er)?;
     let (mut x0, mut x1, mut y0, mut y1) = (
         f64::INFINITY,

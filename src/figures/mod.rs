@@ -1,11 +1,14 @@
 //! The paper's figures from output directories: Fig. 9-11 of a run, Fig. 12 of a Monte
 //! Carlo with traces, the compare overlays, a sweep's pass/fail map.
-use super::plot::{draw_map, figure, read_columns, series, Panel, Series};
+pub mod plot;
+
+use plot::{draw_map, drawing_failed, figure, read_columns, series, Panel, Series};
 use plotters::prelude::*;
 use std::path::Path;
 
 /// Fig. 9-11 of one run directory (with trace.csv).
 pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
+    crate::output::check_run_dir(dir)?;
     let cols = [
         "t_s",
         "seg_x_m",
@@ -79,7 +82,7 @@ pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
                 ],
             },
             Panel {
-                title: "torque".into(),
+                title: "torque about the control point (T, or the leading face centre)".into(),
                 x_label: t.into(),
                 y_label: "N m".into(),
                 series: vec![
@@ -105,13 +108,22 @@ pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
 
 /// Fig. 12: sensor f_y and τ_x of every Monte Carlo run with a trace (DIR/runs/run*/).
 pub fn batch_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
-    let mut runs: Vec<_> = std::fs::read_dir(dir.join("runs"))
-        .map_err(|e| anyhow::anyhow!("{}/runs: {e} (run montecarlo with --traces)", dir.display()))?
-        .filter_map(|e| e.ok())
-        .map(|e| e.path())
-        .filter(|p| p.join("trace.csv").exists())
+    // the runs are those runs.csv lists (a finished batch), each trace checked by its manifest
+    let records = finished_batch(dir)?;
+    let traces = dir.join("runs");
+    if !traces.is_dir() {
+        anyhow::bail!(
+            "{}: no traces (run montecarlo with --traces)",
+            traces.display()
+        );
+    }
+    let runs: Vec<_> = records
+        .iter()
+        .map(|r| traces.join(format!("run{:04}", r.0)))
         .collect();
-    runs.sort();
+    for r in &runs {
+        crate::output::check_run_dir(r)?;
+    }
     let (mut fy, mut tx) = (Vec::new(), Vec::new());
     for r in &runs {
         let c = read_columns(
@@ -155,6 +167,16 @@ pub fn batch_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
 
 /// Overlays of a compare directory (engine vs analytic).
 pub fn compare_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
+    let manifest = dir.join("compare.json");
+    if !manifest.is_file() {
+        anyhow::bail!(
+            "{}: missing: the comparison did not finish (it is written last)",
+            manifest.display()
+        );
+    }
+    for m in ["engine", "analytic"] {
+        crate::output::check_run_dir(&dir.join(m))?;
+    }
     let mut panels = Vec::new();
     let items = [
         ("sensor_C_fy_n", "sensor force along C.y", "N"),
@@ -205,31 +227,84 @@ pub fn compare_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
 
 /// Draws whatever `dir` holds: a run, a Monte Carlo batch, or a comparison.
 pub fn plot_dir(dir: &Path) -> anyhow::Result<Vec<String>> {
-    if dir.join("engine/trace.csv").exists() && dir.join("analytic/trace.csv").exists() {
+    if !dir.is_dir() {
+        anyhow::bail!("{}: no such directory", dir.display());
+    }
+    if dir.join("engine").is_dir() && dir.join("analytic").is_dir() {
         compare_figures(dir)
-    } else if dir.join("runs.csv").exists()
-        && std::fs::read_to_string(dir.join("batch.json"))
-            .map(|t| t.contains("\"sweep\""))
-            .unwrap_or(false)
+    } else if dir.join("batch.json").exists() {
+        let kind = batch_meta(dir)?["kind"].as_str().unwrap_or("").to_string();
+        if kind == "sweep" {
+            sweep_figures(dir)
+        } else {
+            batch_figures(dir)
+        }
+    } else if [
+        "summary.json",
+        "trace.csv",
+        "trace.csv.partial",
+        "trace.csv.unfinished",
+        "scenario.toml",
+    ]
+    .iter()
+    .any(|f| dir.join(f).exists())
     {
-        sweep_figures(dir)
-    } else if dir.join("runs.csv").exists() {
-        batch_figures(dir)
-    } else if dir.join("trace.csv").exists() {
+        // a run, finished or not: its manifest says which
         run_figures(dir)
     } else {
         anyhow::bail!(
-            "{}: neither a run (trace.csv), a batch (runs.csv) nor a comparison",
+            "{}: neither a run (summary.json, trace.csv), a batch (batch.json, runs.csv) nor a comparison (compare.json)",
             dir.display()
         )
     }
 }
 
+/// A batch's `batch.json`.
+fn batch_meta(dir: &Path) -> anyhow::Result<serde_json::Value> {
+    let p = dir.join("batch.json");
+    let text = std::fs::read_to_string(&p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    serde_json::from_str(&text)
+        .map_err(|e| anyhow::anyhow!("{}: not a batch description: {e}", p.display()))
+}
+
+/// The rows of a finished batch's `runs.csv` (strict), its summary saying it is complete.
+fn finished_batch(dir: &Path) -> anyhow::Result<Vec<(usize, u64, Vec<f64>, bool, bool)>> {
+    let sp = dir.join("summary.json");
+    let s: serde_json::Value = std::fs::read_to_string(&sp)
+        .ok()
+        .and_then(|t| serde_json::from_str(&t).ok())
+        .ok_or_else(|| {
+            anyhow::anyhow!(
+                "{}: missing or unreadable: the batch did not finish",
+                sp.display()
+            )
+        })?;
+    if s["complete"] != serde_json::Value::Bool(true) {
+        anyhow::bail!(
+            "{}: the batch is incomplete (stopped): finish it with --resume first",
+            sp.display()
+        );
+    }
+    let p = dir.join("runs.csv");
+    let text = std::fs::read_to_string(&p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    let records =
+        crate::batch::parse_runs_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    if s["runs"].as_u64() != Some(records.len() as u64) {
+        anyhow::bail!(
+            "{}: {} rows where {} says {} runs",
+            p.display(),
+            records.len(),
+            sp.display(),
+            s["runs"]
+        );
+    }
+    Ok(records)
+}
+
 /// A sweep's pass/fail map over its first two parameters (pass fraction per point when
 /// there are several runs per point).
 pub fn sweep_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
-    let meta: serde_json::Value =
-        serde_json::from_str(&std::fs::read_to_string(dir.join("batch.json"))?)?;
+    let meta = batch_meta(dir)?;
     let keys: Vec<String> = meta["params"]
         .as_array()
         .map(|a| {
@@ -244,20 +319,27 @@ pub fn sweep_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
             dir.display()
         );
     }
-    let text = std::fs::read_to_string(dir.join("runs.csv"))?;
+    finished_batch(dir)?;
+    let p = dir.join("runs.csv");
+    let text = std::fs::read_to_string(&p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
     let col = |n: &str| {
         header
             .iter()
             .position(|h| *h == n)
-            .ok_or_else(|| anyhow::anyhow!("runs.csv: no column {n}"))
+            .ok_or_else(|| anyhow::anyhow!("{}: line 1: no column {n}", p.display()))
     };
     let (ia, ib, ip) = (col(&keys[0])?, col(&keys[1])?, col("pass")?);
     let mut cells: Vec<((f64, f64), (usize, usize))> = Vec::new();
-    for l in lines {
+    for (k, l) in lines.enumerate() {
         let f: Vec<&str> = l.split(',').collect();
-        let (a, b): (f64, f64) = (f[ia].parse()?, f[ib].parse()?);
+        let num = |s: &str| {
+            s.parse::<f64>().map_err(|_| {
+                anyhow::anyhow!("{}: line {}: '{s}' is not a number", p.display(), k + 2)
+            })
+        };
+        let (a, b) = (num(f[ia])?, num(f[ib])?);
         let pass = f[ip] == "true";
         match cells.iter_mut().find(|c| c.0 == (a, b)) {
             Some(c) => {
@@ -269,17 +351,20 @@ pub fn sweep_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
     }
     let stem = dir.join("fig_passfail");
     let title = format!("pass/fail over {} and {}", keys[0], keys[1]);
+    let (svg, png) = (stem.with_extension("svg"), stem.with_extension("png"));
     draw_map(
-        SVGBackend::new(&stem.with_extension("svg"), (900, 700)).into_drawing_area(),
+        SVGBackend::new(&svg, (900, 700)).into_drawing_area(),
         &title,
         &keys,
         &cells,
-    )?;
+    )
+    .map_err(|e| drawing_failed(&svg, e))?;
     draw_map(
-        BitMapBackend::new(&stem.with_extension("png"), (900, 700)).into_drawing_area(),
+        BitMapBackend::new(&png, (900, 700)).into_drawing_area(),
         &title,
         &keys,
         &cells,
-    )?;
+    )
+    .map_err(|e| drawing_failed(&png, e))?;
     Ok(vec!["fig_passfail".into()])
 }

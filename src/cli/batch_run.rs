@@ -1,0 +1,115 @@
+//! The part `montecarlo` and `sweep` share: a batch run into a [`BatchDir`], checkpointed
+//! run by run, resumable, and its exit status.
+use crate::batch::{self, store::BatchDir, Job, RunRow};
+use crate::error::Error;
+use std::path::Path;
+
+/// What a batch command asks for.
+pub struct BatchRun<'a> {
+    pub out: &'a Path,
+    pub meta: serde_json::Value,
+    pub header: String,
+    /// The jobs of this batch (or shard).
+    pub list: Vec<Job>,
+    pub urdf: &'a Path,
+    pub jobs: usize,
+    pub traces: bool,
+    pub resume: bool,
+    pub force: bool,
+    pub quiet: bool,
+    pub label: String,
+}
+
+/// The end of a batch: its summary, how many runs are in it and how many it should hold.
+pub struct Done {
+    pub summary: serde_json::Value,
+    pub present: usize,
+    pub expected: usize,
+}
+
+/// Runs the jobs not already in `out` (with `resume`), each finished run recorded as it
+/// ends; after a signal the runs that finished are kept and the error says how to resume.
+pub fn run(b: BatchRun) -> anyhow::Result<Done> {
+    let (store, kept) = BatchDir::open(b.out, &b.meta, b.header, b.resume, b.force)?;
+    let expected = b.list.len();
+    let todo: Vec<Job> = b
+        .list
+        .into_iter()
+        .filter(|j| !kept.iter().any(|(k, _)| *k == j.index))
+        .collect();
+    if b.resume && !b.quiet {
+        eprintln!(
+            "{}: resuming: {} of {expected} runs already finished, {} to run",
+            b.out.display(),
+            kept.len(),
+            todo.len()
+        );
+    }
+    let bar = super::progress_bar(
+        b.quiet,
+        expected as u64,
+        "{msg} [{bar:40}] {pos}/{len} runs {elapsed}",
+        b.label,
+    );
+    if let Some(bar) = &bar {
+        bar.set_position(kept.len() as u64);
+    }
+    let done = |row: &RunRow| {
+        store.record(row)?;
+        if let Some(bar) = &bar {
+            bar.inc(1);
+        }
+        Ok(())
+    };
+    crate::sim::install_interrupt_handler();
+    let traces = b.traces.then(|| b.out.join("runs"));
+    let rows = batch::run_jobs(&todo, b.urdf, b.jobs, traces.as_deref(), &done)?;
+    if let Some(bar) = bar {
+        bar.finish_and_clear();
+    }
+    // runs stopped by a signal are left out: the batch holds only runs that finished
+    let mut lines = kept;
+    lines.extend(
+        rows.iter()
+            .filter(|r| r.summary.complete)
+            .map(|r| (r.index, batch::runs_row(r))),
+    );
+    let present = lines.len();
+    let summary = store.finish(lines, expected)?;
+    Ok(Done {
+        summary,
+        present,
+        expected,
+    })
+}
+
+impl Done {
+    /// The batch's exit status: interrupted (128 + signal) if runs are missing, failed if
+    /// a run did not pass, ok otherwise.
+    pub fn status(&self, out: &Path) -> anyhow::Result<()> {
+        if self.present < self.expected {
+            let (name, sig) = crate::sim::stop_signal().unwrap_or(("a signal", 2));
+            return Err(Error::Interrupted(
+                sig,
+                format!(
+                    "interrupted by {name}: {} of {} runs finished and are kept in {}; run the same command with --resume to finish",
+                    self.present,
+                    self.expected,
+                    out.display()
+                ),
+            )
+            .into());
+        }
+        let passed = self.summary["passed"].as_u64().unwrap_or(0) as usize;
+        if passed < self.present {
+            return Err(Error::RunFailed(format!(
+                "{} of {} runs failed (see {}/runs.csv)",
+                self.present - passed,
+                self.present,
+                out.display()
+            ))
+            .into());
+        }
+        Ok(())
+    }
+}
