@@ -215,6 +215,7 @@ impl RunDir {
         write_json(&self.path.join("summary.json"), &s)
     }
 }
+
 /// A finished run directory as its manifest describes it.
 pub struct RunManifest {
     pub summary: Summary,
@@ -241,6 +242,13 @@ pub fn check_run_dir(dir: &Path) -> Result<RunManifest> {
         )));
     }
     let tp = dir.join("trace.csv");
+    if summary.trace_rows.is_some() && !tp.is_file() {
+        return Err(Error::input(format!(
+            "{}: missing, where {} lists a trace: the directory is not whole",
+            tp.display(),
+            sp.display()
+        )));
+    }
     if let Some(want) = summary.trace_rows {
         let got = crate::trace::count_rows(&tp)?;
         if got != want {

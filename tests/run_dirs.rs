@@ -1,56 +1,11 @@
 //! Run directories an engineer can trust (issue 20, cases 1, 2, 5, 6): one writer at a time,
 //! a manifest written last that every reader checks, old results never mixed with new ones,
-//! malformed inputs refused with one line naming the file and the line, a full disk an I/O
-//! failure (exit 74) that leaves nothing to be taken for a result.
+//! malformed inputs refused with one line naming the file and the line (the full disk is in
+//! `full_disk.rs`).
 use std::path::{Path, PathBuf};
-use std::process::{Child, Command, Stdio};
-use std::time::{Duration, Instant};
 
 mod common;
-use common::{erector, fresh_tmp, paper_run_9s};
-
-fn spawn(args: &[&str]) -> Child {
-    Command::new(env!("CARGO_BIN_EXE_erector"))
-        .args(args)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .stdout(Stdio::null())
-        .stderr(Stdio::piped())
-        .spawn()
-        .unwrap()
-}
-
-fn wait_for(what: &str, f: impl Fn() -> bool) {
-    let t0 = Instant::now();
-    while !f() {
-        assert!(
-            t0.elapsed() < Duration::from_secs(120),
-            "waited 2 min for {what}"
-        );
-        std::thread::sleep(Duration::from_millis(5));
-    }
-}
-
-fn stderr(o: &std::process::Output) -> String {
-    String::from_utf8_lossy(&o.stderr).into_owned()
-}
-
-/// Exit 2 and one line that contains every `needle`.
-fn refused(o: &std::process::Output, needles: &[&str]) {
-    let e = stderr(o);
-    assert_eq!(o.status.code(), Some(2), "{e}");
-    assert_eq!(e.trim_end().lines().count(), 1, "{e}");
-    for n in needles {
-        assert!(e.contains(n), "'{n}' not in: {e}");
-    }
-}
-
-fn s(p: &Path) -> &str {
-    p.to_str().unwrap()
-}
-
-fn read(p: &Path) -> Vec<u8> {
-    std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
-}
+use common::{erector, fresh_tmp, paper_run_9s, read, refused, s, spawn, stderr, wait_for};
 
 /// Case 1: a second writer to the same directory is refused at once (exit 74, one line)
 /// while the first goes on; the directory ends as the first run's, consistent, and plots.
@@ -368,65 +323,4 @@ fn io_failures_name_their_path_and_exit_74() {
     refused(&o, &["model_error.mass = 1.5", "[0, 1)"]);
     assert!(!stderr(&o).contains("urdf"));
     let _ = std::fs::remove_dir_all(&t);
-}
-
-/// Mounts a tmpfs of `size` at `dir` (root only); false where that is not allowed.
-fn mount_tmpfs(dir: &Path, size: &str) -> bool {
-    std::fs::create_dir_all(dir).unwrap();
-    Command::new("mount")
-        .args([
-            "-t",
-            "tmpfs",
-            "-o",
-            &format!("size={size}"),
-            "tmpfs",
-            s(dir),
-        ])
-        .stderr(Stdio::null())
-        .status()
-        .is_ok_and(|st| st.success())
-}
-
-/// Case 6, a full disk: a run whose trace fills a 1 MiB tmpfs stops with exit 74 naming the
-/// trace and "No space left on device"; no summary is written, so no reader takes the
-/// directory for a result. Where no tmpfs can be mounted, the same write error is injected
-/// by writing the trace to /dev/full.
-#[test]
-fn a_full_disk_is_an_io_failure_and_leaves_no_result() {
-    let m = fresh_tmp("rundirs", "tmpfs");
-    if mount_tmpfs(&m, "1m") {
-        let d = m.join("run");
-        let o = erector(&["run", "scenarios/paper.toml", "--quiet", "--out", s(&d)]);
-        let e = stderr(&o);
-        Command::new("umount").arg(&m).status().ok();
-        assert_eq!(o.status.code(), Some(74), "{e}");
-        assert_eq!(e.trim_end().lines().count(), 1, "{e}");
-        assert!(
-            e.contains("trace.csv.partial") && e.contains("No space left on device"),
-            "{e}"
-        );
-    } else {
-        eprintln!("no tmpfs here: the write error is injected through /dev/full");
-    }
-    // the loop's own write path, whatever the machine: /dev/full fails every write
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
-    let sc = erector::scenario::load_scenario(path.as_ref(), &["sim.t_end_s=2".into()]).unwrap();
-    let urdf = erector::sim::setup::resolve_urdf(&sc, path.as_ref());
-    let mut b = erector::sim::build(&sc, &urdf).unwrap();
-    let schema = erector::sim::run::trace_schema(&b);
-    let mut w = erector::trace::TraceWriter::create(Path::new("/dev/full"), &schema).unwrap();
-    let e = match erector::sim::run::run(&mut b, Some(&mut w), |_| {}) {
-        Ok(_) => w
-            .finish()
-            .map(|_| ())
-            .expect_err("a write to /dev/full cannot succeed"),
-        Err(e) => e,
-    };
-    let msg = e.to_string();
-    assert!(
-        msg.contains("/dev/full") && msg.contains("No space left"),
-        "{msg}"
-    );
-    assert_eq!(e.exit_code(), 74);
-    let _ = std::fs::remove_dir_all(&m);
 }

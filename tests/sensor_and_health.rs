@@ -148,3 +148,52 @@ fn diverging_run_keeps_trace_and_reports_unstable() {
     let _ = std::fs::remove_dir_all(&out);
     let _ = Scenario::default_named("x");
 }
+
+/// The runaway-contact check: a contact force above `sim.max_contact_force_n` stops the run
+/// as unstable. With the bound at 300 N (below the tips' 500 N push, let alone the impact's
+/// ~4.5 kN peak) the run must stop as the tips touch (4.80 s) naming a tip; at the default
+/// 200 kN the whole placement passes (`paper.rs::paper_engine_nominal`), so the check
+/// cannot be what a finite engine force trips by accident.
+#[test]
+fn a_runaway_contact_force_makes_the_run_unstable() {
+    let out = std::env::temp_dir().join(format!("erector-runaway-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&out);
+    let st = Command::new(env!("CARGO_BIN_EXE_erector"))
+        .args([
+            "run",
+            "scenarios/paper.toml",
+            "--quiet",
+            "--set",
+            "sim.max_contact_force_n=300",
+            "--set",
+            "sim.t_end_s=6",
+            "--out",
+        ])
+        .arg(&out)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    assert_eq!(
+        st.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&st.stderr)
+    );
+    let s: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    assert_eq!(s["stable"], false);
+    let why = s["stop_reason"].as_str().unwrap();
+    assert!(why.starts_with("runaway contact: tip "), "{why}");
+    let t: f64 = why
+        .rsplit("t = ")
+        .next()
+        .unwrap()
+        .trim_end_matches(" s)")
+        .parse()
+        .unwrap();
+    assert!(
+        (4.79..4.9).contains(&t),
+        "stopped at {t} s, not as the tips touch"
+    );
+    let _ = std::fs::remove_dir_all(&out);
+}

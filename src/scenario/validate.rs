@@ -6,6 +6,37 @@ use std::path::Path;
 
 /// Checks values that must be positive, ordered or finite.
 pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
+    validate_ranges(sc, file)?;
+    validate_geometry(sc, file)?;
+    let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
+    let c = &sc.controller;
+    if !(c.dob_hz.is_finite() && c.dob_hz >= 0.0 && c.dob_hz <= c.rate_hz / 20.0) {
+        return e(
+            "controller.dob_hz",
+            c.dob_hz,
+            &format!(
+                "in [0, controller.rate_hz / 20 = {}] (an observer must be slower than the loop)",
+                c.rate_hz / 20.0
+            ),
+        );
+    }
+    validate_gains(sc, file)?;
+    validate_sensing_and_faults(sc, file)?;
+    let ratio = 1.0 / (sc.controller.rate_hz * sc.sim.dt_s);
+    if ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6 {
+        return Err(err(
+            file,
+            format!(
+                "controller.rate_hz = {}: the controller period must be a whole multiple of sim.dt_s = {}",
+                sc.controller.rate_hz, sc.sim.dt_s
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// Values that must be positive and finite, or within a physical range.
+fn validate_ranges(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
     // r2_m follows from it: a bad thickness is named as itself
     if let Some(th) = sc.segment.thickness_m {
@@ -108,6 +139,12 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
             return e(k, v, "in [0, 1) (a relative bound: the factors are 1 ± it)");
         }
     }
+    Ok(())
+}
+
+/// The segment's and the ring's geometry: ordered radii, an arc, pieces, ring segments.
+fn validate_geometry(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
+    let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
     if sc.segment.pieces > 1000 {
         return Err(err(
             file,
@@ -144,29 +181,6 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
                 n
             ),
         );
-    }
-    let c = &sc.controller;
-    if !(c.dob_hz.is_finite() && c.dob_hz >= 0.0 && c.dob_hz <= c.rate_hz / 20.0) {
-        return e(
-            "controller.dob_hz",
-            c.dob_hz,
-            &format!(
-                "in [0, controller.rate_hz / 20 = {}] (an observer must be slower than the loop)",
-                c.rate_hz / 20.0
-            ),
-        );
-    }
-    validate_gains(sc, file)?;
-    validate_sensing_and_faults(sc, file)?;
-    let ratio = 1.0 / (sc.controller.rate_hz * sc.sim.dt_s);
-    if ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6 {
-        return Err(err(
-            file,
-            format!(
-                "controller.rate_hz = {}: the controller period must be a whole multiple of sim.dt_s = {}",
-                sc.controller.rate_hz, sc.sim.dt_s
-            ),
-        ));
     }
     Ok(())
 }
