@@ -6,20 +6,20 @@ cargo build --release -q
 E=./target/release/erector
 PAPER="--set controller.dob_hz=0 --set controller.control_point=cog --set controller.impedance.p_li=500 --set controller.impedance.d_li=250"
 bash results/paper/regenerate.sh
-$E run scenarios/paper.toml --quiet --plot --out results/paper || true
-$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --out results/montecarlo || true
-$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet $PAPER --out results/montecarlo_paper_laws || true
-$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet $PAPER --set controller.laws.rz=position --out results/montecarlo_pitch_position || true
+$E run --force scenarios/paper.toml --quiet --plot --out results/paper || [ $? -eq 1 ]
+$E montecarlo --force scenarios/paper.toml --runs 50 --jobs 2 --quiet --out results/montecarlo || [ $? -eq 1 ]
+$E montecarlo --force scenarios/paper.toml --runs 50 --jobs 2 --quiet $PAPER --out results/montecarlo_paper_laws || [ $? -eq 1 ]
+$E montecarlo --force scenarios/paper.toml --runs 50 --jobs 2 --quiet $PAPER --set controller.laws.rz=position --out results/montecarlo_pitch_position || [ $? -eq 1 ]
 tmp=$(mktemp -d)
-$E montecarlo scenarios/paper.toml --runs 50 --jobs 2 --quiet --traces --out "$tmp" || true
+$E montecarlo --force scenarios/paper.toml --runs 50 --jobs 2 --quiet --traces --out "$tmp" || [ $? -eq 1 ]
 $E plot "$tmp" && cp "$tmp"/fig12_montecarlo.* results/montecarlo/ && rm -rf "$tmp"
-$E compare scenarios/paper.toml --quiet --plot --out results/compare
-$E sweep scenarios/sweep_misalignment_slot.toml --jobs 2 --quiet --out results/sweep_misalignment_slot
+$E compare --force scenarios/paper.toml --quiet --plot --out results/compare
+$E sweep --force scenarios/sweep_misalignment_slot.toml --jobs 2 --quiet --out results/sweep_misalignment_slot
 $E plot results/sweep_misalignment_slot
-$E sweep scenarios/sweep_segment_tolerances.toml --jobs 2 --quiet --out results/sweep_segment_tolerances
+$E sweep --force scenarios/sweep_segment_tolerances.toml --jobs 2 --quiet --out results/sweep_segment_tolerances
 $E plot results/sweep_segment_tolerances
 for v in sweep_variants sweep_variants_doi10k; do
-  $E sweep scenarios/$v.toml --jobs 2 --quiet --out results/$v || true
+  $E sweep --force scenarios/$v.toml --jobs 2 --quiet --out results/$v || [ $? -eq 1 ]
   $E plot results/$v
 done
 bash results/convergence/run.sh

@@ -10,7 +10,7 @@ cargo build --release -q
 E=./target/release/erector
 D=results/convergence
 for s in pieces iterations dt contact_hz ring_stiffness recycle_distance; do
-  $E sweep $D/$s.toml --jobs 2 --quiet --out $D/$s || true
+  $E sweep --force $D/$s.toml --jobs 2 --quiet --out $D/$s || [ $? -eq 1 ]
 done
 # the contact-handling switches, one run each (a sweep takes numbers only)
 seed=$(sed -n 2p $D/pieces/runs.csv | cut -d, -f2)   # the sweeps' common draw
@@ -24,7 +24,7 @@ for v in "no_recycling:--set sim.contact_recycling=false" \
          "analytic_dt_0.5ms:--contact analytic --set sim.dt_s=0.0005"; do
   name=${v%%:*}; args=${v#*:}
   # shellcheck disable=SC2086
-  $E run scenarios/paper.toml --quiet --seed "$seed" $args --out $D/switches/$name || true
+  $E run --force scenarios/paper.toml --quiet --seed "$seed" $args --out $D/switches/$name || [ $? -eq 1 ]
   rm -f $D/switches/$name/trace.csv
 done
 find $D -name trace.csv -delete
