@@ -87,6 +87,23 @@ fn controller_update_does_not_allocate() {
             ],
             axis_W: Vector3::y(),
         },
+        // the flange sensor's compensation and tare run in the update too
+        payload: Some(erector::control::PayloadSetup {
+            payload: m
+                .description
+                .payload(
+                    m.description
+                        .links
+                        .iter()
+                        .position(|l| l.name == "sensor")
+                        .unwrap(),
+                )
+                .unwrap(),
+            gravity_W: m.gravity,
+            inertia: true,
+            tare: Some((0.0, 0.5)),
+            identify_mass: true,
+        }),
     };
     let mut ctrl = Controller::new(m, &sc.controller, setup);
     let mut meas = Measurements::new(7, 2);

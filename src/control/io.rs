@@ -21,6 +21,8 @@ pub struct ControlStatus {
     /// Sensed wrench on the segment in C, about the control point (`controller.control_point`:
     /// T, or the leading face centre): [f; τ].
     pub wrench_C: [Real; 6],
+    /// The raw F/T reading in S, as supervised (held when suspect): [f; τ] about S.
+    pub raw_S: [Real; 6],
     /// Resolved acceleration in C.
     pub a_C: [Real; 6],
     /// Whether the F/T reading was held from an earlier sample (lost, frozen or saturated).
@@ -29,6 +31,9 @@ pub struct ControlStatus {
     pub ft_fallback: bool,
     /// The constraint frame's origin (W) and how many tips act (eq. 7-8) at this update.
     pub p_WC: V3,
+    /// The constraint frame's axes (W) and the control point F (W), as estimated.
+    pub R_WC: Matrix3<Real>,
+    pub p_WF: V3,
     pub tips_acting: usize,
 }
 
@@ -59,4 +64,7 @@ pub struct ControllerSetup {
     /// Joints held during a placement (q0); the other six are the controller's.
     pub locked: Vec<usize>,
     pub cylinders: CylinderGeometry,
+    /// The flange sensor's payload compensation; `None` for the ideal sensor (its reading is
+    /// the contact wrench).
+    pub payload: Option<super::payload::PayloadSetup>,
 }

@@ -11,6 +11,7 @@
 //! Joint `i` (in URDF order, parents before children) moves body `i + 1`. The body frame is
 //! the child link frame of its joint, so the joint axis is constant in it.
 pub mod error;
+mod payload;
 pub mod perturb;
 mod urdf;
 

@@ -10,6 +10,7 @@ pub mod contact;
 pub mod cylinders;
 mod dispatch;
 pub mod env;
+mod flange;
 mod loader;
 pub mod multibody;
 mod probes;
@@ -39,6 +40,8 @@ pub struct Plant {
     /// Called with `true` just before and `false` just after the engine's own step (for
     /// profiling and allocation accounting: rapier's step allocates inside).
     engine_observer: Option<fn(bool)>,
+    /// The flange sensor's payload, tracked every step (see [`Plant::track_flange`]).
+    flange: Option<flange::Flange>,
 }
 
 impl Plant {
@@ -60,7 +63,23 @@ impl Plant {
             env,
             engine_time: Duration::ZERO,
             engine_observer: None,
+            flange: None,
         }
+    }
+
+    /// Tracks the motion of `payload` (mass properties in `link`'s frame: what hangs below
+    /// the flange sensor at URDF link `link`, frame `frame` of `model`, the truth's
+    /// description), for [`Truth::flange_wrench_about`].
+    pub fn track_flange(
+        &mut self,
+        model: &RobotModel,
+        frame: usize,
+        link: usize,
+        payload: &crate::model::Body,
+    ) {
+        let mut f = flange::Flange::new(model, frame, link, payload);
+        f.update(&self.mb, self.mb.dt());
+        self.flange = Some(f);
     }
 
     /// One plant step of `dt` from time `t` with the joint efforts `tau`: cylinder targets,
@@ -86,6 +105,9 @@ impl Plant {
             self.env.read_engine_contacts(&self.mb);
         }
         self.env.read_cylinders(&self.mb);
+        if let Some(f) = &mut self.flange {
+            f.update(&self.mb, self.mb.dt());
+        }
     }
 
     /// The engine step alone, as the loop's step takes it (for the benchmark).
@@ -225,6 +247,20 @@ impl Truth<'_> {
             t += (s.point_W - p).cross(&s.force_W);
         }
         (f, t)
+    }
+
+    /// The wrench the flange sensor's payload transmits to it, about `o` (W): the contact
+    /// wrench plus the payload's weight, less its inertial wrench over the last step. The
+    /// contact wrench alone where no flange is tracked.
+    pub fn flange_wrench_about(&self, o: &V3) -> (V3, V3) {
+        let c = self.wrench_about(o);
+        match &self.p.flange {
+            Some(f) => {
+                let g = self.p.mb.world.gravity;
+                f.wrench_about(&self.p.mb, o, c, &V3::new(g.x, g.y, g.z))
+            }
+            None => c,
+        }
     }
 
     /// The in-plane offset of the leading face's centre (of the segment at pose `X_WT`) from

@@ -236,7 +236,8 @@ fn validate_gains(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
 fn validate_sensing_and_faults(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
     let (s, en, c, f) = (&sc.sensor, &sc.encoder, &sc.controller, &sc.faults);
-    let nonneg: [(&str, f64); 16] = [
+    let nonneg: [(&str, f64); 17] = [
+        ("sensor.tare_start_s", s.tare_start_s),
         ("sensor.noise_force_n", s.noise_force_n),
         ("sensor.noise_torque_nm", s.noise_torque_nm),
         ("sensor.lowpass_hz", s.lowpass_hz),
@@ -259,7 +260,9 @@ fn validate_sensing_and_faults(sc: &Scenario, file: &Path) -> Result<(), Scenari
             return e(k, v, "finite and >= 0");
         }
     }
-    let positive: [(&str, f64); 6] = [
+    let positive: [(&str, f64); 8] = [
+        ("sensor.tare_duration_s", s.tare_duration_s),
+        ("sensor.drift_time_s", s.drift_time_s),
         ("controller.ft_timeout_s", c.ft_timeout_s),
         ("controller.contact_loss_s", c.contact_loss_s),
         ("controller.release_ramp_s", c.release_ramp_s),
@@ -285,6 +288,8 @@ fn validate_sensing_and_faults(sc: &Scenario, file: &Path) -> Result<(), Scenari
     let finite3 = [
         ("sensor.bias_force_n", s.bias_force_n),
         ("sensor.bias_torque_nm", s.bias_torque_nm),
+        ("sensor.drift_force_n", s.drift_force_n),
+        ("sensor.drift_torque_nm", s.drift_torque_nm),
         ("faults.ft_bias_step.force_n", f.ft_bias_step.force_n),
         ("faults.ft_bias_step.torque_nm", f.ft_bias_step.torque_nm),
     ];

@@ -36,8 +36,8 @@ impl FtReading {
     }
 }
 
-/// The F/T sensor: ideal gravity and inertia compensation (the reading is the contact
-/// wrench), then bias (and an injected bias step), white noise, the measuring range
+/// The F/T sensor: the wrench it is given (the flange's, or the contact wrench for the ideal
+/// sensor), then bias, drift (and an injected bias step), white noise, the measuring range
 /// (clipping, flagged), first-order low-pass, random dropout and an injected dropout window.
 pub struct FtSensor {
     cfg: scenario::Sensor,
@@ -87,8 +87,11 @@ impl FtSensor {
         dt: Real,
     ) -> FtReading {
         let c = &self.cfg;
-        let mut f = R_WS.inverse() * f_W + V3::from(c.bias_force_n);
-        let mut t = R_WS.inverse() * tau_W + V3::from(c.bias_torque_nm);
+        // a warm-up drift: first order towards its final offset
+        let k = 1.0 - (-t_s / c.drift_time_s).exp();
+        let mut f = R_WS.inverse() * f_W + V3::from(c.bias_force_n) + V3::from(c.drift_force_n) * k;
+        let mut t =
+            R_WS.inverse() * tau_W + V3::from(c.bias_torque_nm) + V3::from(c.drift_torque_nm) * k;
         if self.bias_step_active(t_s) {
             f += V3::from(self.bias_step.force_n);
             t += V3::from(self.bias_step.torque_nm);

@@ -36,6 +36,8 @@ pub enum SetupError {
     },
     #[error("{file}: robot.place_at_slot: the erector cannot hold the segment in its slot: {why}")]
     Unreachable { file: PathBuf, why: String },
+    #[error("{file}: robot.sensor_link (sensor.model = \"flange\"): {why}")]
+    NotRigid { file: PathBuf, why: String },
 }
 
 impl From<SetupError> for crate::error::Error {
@@ -87,7 +89,7 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
             })
     };
     let seg_link = link_index("segment_link", &sc.robot.segment_link)?;
-    link_index("sensor_link", &sc.robot.sensor_link)?;
+    let sensor_link = link_index("sensor_link", &sc.robot.sensor_link)?;
     // the segment carried is the scenario's: uniform sector, COG at the segment frame
     let sector = Sector::from_segment(&sc.segment);
     {
@@ -120,7 +122,19 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
         let frame = nominal.frame_id(&sc.robot.segment_link)?;
         q = place_at_slot(&nominal, sc, frame, &q, &locked)?;
     }
-    let plant = Plant::build(&nominal, sc, &[(0, sc.robot.q0_rad)], &q, seg_link);
+    let mut plant = Plant::build(&nominal, sc, &[(0, sc.robot.q0_rad)], &q, seg_link);
+    if sc.sensor.model == crate::scenario::SensorModel::Flange {
+        let payload =
+            nominal
+                .description
+                .payload(sensor_link)
+                .map_err(|why| SetupError::NotRigid {
+                    file: sc.file.clone(),
+                    why,
+                })?;
+        let frame = nominal.frame_id(&sc.robot.sensor_link)?;
+        plant.track_flange(&nominal, frame, sensor_link, &payload);
+    }
     check_fault_tips(sc, plant.truth().n_tips())?;
     let segment_frame = nominal.frame_id(&sc.robot.segment_link)?;
     let sensor_frame = nominal.frame_id(&sc.robot.sensor_link)?;
@@ -239,6 +253,32 @@ impl Built {
                 p0_W: layout.acting().map(|c| c.p0_W).collect(),
                 axis_W: Vector3::y(),
             },
+            payload: self.payload_setup(),
         }
+    }
+
+    /// The flange sensor's payload as the controller's model has it (the links below the
+    /// sensor link, with the model's own mass, COM, inertia and joint origins); `None` for
+    /// the ideal sensor.
+    fn payload_setup(&self) -> Option<crate::control::PayloadSetup> {
+        let s = &self.scenario.sensor;
+        if s.model != crate::scenario::SensorModel::Flange {
+            return None;
+        }
+        let m = &self.controller_model;
+        let link = m.frames[self.sensor_frame].body_link(m);
+        let payload = m
+            .description
+            .payload(link)
+            .expect("the payload is rigid (checked at build)");
+        Some(crate::control::PayloadSetup {
+            payload,
+            gravity_W: m.gravity,
+            inertia: s.compensate_inertia,
+            identify_mass: s.identify_mass,
+            tare: s
+                .tare
+                .then_some((s.tare_start_s, s.tare_start_s + s.tare_duration_s)),
+        })
     }
 }

@@ -8,7 +8,7 @@ use crate::report::{FinalState, Metrics, Sample};
 use crate::scenario::fault_bits;
 use crate::scene::acting_constraint_frame;
 use crate::sensor::{Encoders, FtSensor, Measurements, StrokeSensors};
-use crate::trace::{Mode, Record, SourceRecord, Status, TraceWriter};
+use crate::trace::{Mode, Record, Sensing, SourceRecord, Status, TraceWriter};
 use crate::Real;
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
@@ -33,7 +33,7 @@ pub(super) struct Loop<'a> {
     pub(super) X_WT0: Iso,
     /// Scratch of the trace row.
     pub(super) sources: Vec<SourceRecord>,
-    pub(super) cylinders: Vec<(Real, Real)>,
+    pub(super) cylinders: Vec<(Real, Real, Real)>,
     pub(super) tips_W: Vec<V3>,
     pub(super) acting_W: Vec<V3>,
     /// Free joints (checked for health; locked ones do not move).
@@ -64,7 +64,7 @@ impl<'a> Loop<'a> {
             sensor_link,
             X_WT0: b.plant.truth().segment_pose(),
             sources: vec![SourceRecord::default(); 1 + n_tips],
-            cylinders: vec![(0.0, 0.0); n_tips],
+            cylinders: vec![(0.0, 0.0, 0.0); n_tips],
             tips_W: vec![V3::zeros(); n_tips],
             acting_W: Vec::with_capacity(n_tips),
             free,
@@ -74,14 +74,14 @@ impl<'a> Loop<'a> {
         }
     }
 
-    /// Sense: the encoders, the F/T sensor (the contact wrench about S, in S) and the stroke
-    /// sensors read the truth at time `t`.
+    /// Sense: the encoders, the F/T sensor (at the flange: what the payload transmits about
+    /// S; ideal: the contact wrench about S) and the stroke sensors read the truth at `t`.
     pub(super) fn sense(&mut self, t: Real) -> Iso {
         let truth = self.b.plant.truth();
         truth.q_into(&mut self.q);
         truth.qd_into(&mut self.qd);
         let x_ws = truth.link_pose(self.sensor_link);
-        let (f_w, t_w) = truth.wrench_about(&x_ws.translation.vector);
+        let (f_w, t_w) = truth.flange_wrench_about(&x_ws.translation.vector);
         for (a, s) in self.stroke_true.iter_mut().enumerate() {
             *s = truth.stroke(a);
         }
@@ -162,10 +162,15 @@ impl<'a> Loop<'a> {
             };
         }
         for (a, c) in self.cylinders.iter_mut().enumerate() {
-            *c = (truth.stroke(a), truth.cylinder_force(a));
+            *c = (
+                truth.stroke(a),
+                truth.cylinder_force(a),
+                self.meas.strokes[a],
+            );
         }
         let q_est =
             UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(st.R_WT));
+        let sensing = sensing_beside_truth(st, &truth, &x_wt, &q_est);
         let rv0 = self.X_WT0.rotation;
         let pose6 = |p: &V3, r: &UnitQuaternion<Real>| {
             let rv = (r * rv0.inverse()).scaled_axis();
@@ -190,6 +195,7 @@ impl<'a> Loop<'a> {
             seg: pose6(&x_wt.translation.vector, &x_wt.rotation),
             est: pose6(&st.p_WT, &q_est),
             sensor_C: st.wrench_C,
+            sensing,
             sources: &self.sources,
             cylinders: &self.cylinders,
             s: st.s,
@@ -307,4 +313,28 @@ impl<'a> Loop<'a> {
 pub(super) fn samples_every(b: &Built) -> usize {
     let s = &b.scenario;
     (1.0 / (s.controller.rate_hz * s.sim.dt_s)).round().max(1.0) as usize
+}
+
+/// Sensing beside truth (issue 15): the true contact wrench the way the controller uses its
+/// reading (in its C, about its control point), the reading's error, and the estimated
+/// segment pose's error along C.
+pub(super) fn sensing_beside_truth(
+    st: &crate::control::ControlStatus,
+    truth: &crate::plant::Truth,
+    x_wt: &Iso,
+    q_est: &UnitQuaternion<Real>,
+) -> Sensing {
+    let rc = st.R_WC.transpose();
+    let (f, t) = truth.wrench_about(&st.p_WF);
+    let (f, t) = (rc * f, rc * t);
+    let true_C = [f.x, f.y, f.z, t.x, t.y, t.z];
+    let sense_err_C = std::array::from_fn(|k| st.wrench_C[k] - true_C[k]);
+    let dp = rc * (st.p_WT - x_wt.translation.vector);
+    let dr = rc * (q_est * x_wt.rotation.inverse()).scaled_axis();
+    Sensing {
+        raw_S: st.raw_S,
+        true_C,
+        sense_err_C,
+        pose_err_C: [dp.x, dp.y, dp.z, dr.x, dr.y, dr.z],
+    }
 }

@@ -6,7 +6,7 @@ pub mod schema;
 pub mod writer;
 
 pub use reader::Trace;
-pub use schema::{Columns, JointUnit, Mode, Record, Schema, SourceRecord, Status};
+pub use schema::{Columns, JointUnit, Mode, Record, Schema, Sensing, SourceRecord, Status};
 pub use writer::TraceWriter;
 
 use crate::error::{IoContext, Result};

@@ -7,8 +7,9 @@
 //! | segment pose | `seg_{x,y,z}_m`, `seg_rot{x,y,z}_rad` (truth; rotation vector of `R_WT(t) R_WT(0)ᵀ`) |
 //! | estimate | `est_*`, as `seg_*`, the controller's own forward kinematics |
 //! | sensed wrench | `sensor_C_{fx,fy,fz}_n`, `sensor_C_{tx,ty,tz}_nm` (in C, about the control point: T, or the leading face centre with `controller.control_point = "leading_face"`) |
+//! | sensing beside truth | `raw_S_*` (the raw F/T reading in S, about S), `true_C_*` (the true contact wrench in the controller's C, about its control point), `sense_err_C_*` (`sensor_C − true_C`), `pose_err_C_{x,y,z}_m`, `_{rx,ry,rz}_rad` (estimate − truth of the segment pose, along C) |
 //! | contact sources | `{ring,tip0,..}_{fx,fy,fz}_n`, `_{px,py,pz}_m`, `_pen_m` (force on the segment, W) |
-//! | cylinders | `cyl{k}_stroke_m`, `cyl{k}_force_n` per acting cylinder |
+//! | cylinders | `cyl{k}_stroke_m`, `cyl{k}_force_n`, `cyl{k}_stroke_sensed_m` per acting cylinder (true stroke, force, the stroke sensor's reading) |
 //! | selection | `S_{x,y,z,rx,ry,rz}` |
 //! | resolved acceleration | `a_C_{x,y,z}_m_s2`, `a_C_{rx,ry,rz}_rad_s2` (the laws' output in C) |
 //! | status | `cond`, `damped`, `saturated`, `ft_held`, `face_angle_rad`, `face_gap_m`, `ft_fallback`, `faults` |
@@ -105,10 +106,14 @@ pub struct Columns {
     pub seg: [usize; 6],
     pub est: [usize; 6],
     pub sensor_C: [usize; 6],
+    pub raw_S: [usize; 6],
+    pub true_C: [usize; 6],
+    pub sense_err_C: [usize; 6],
+    pub pose_err_C: [usize; 6],
     /// `[ring, tip0, ...]`, each `[fx fy fz px py pz pen]`.
     pub sources: Vec<[usize; 7]>,
-    /// Per acting cylinder `[stroke, force]`.
-    pub cylinders: Vec<[usize; 2]>,
+    /// Per acting cylinder `[stroke, force, sensed stroke]`.
+    pub cylinders: Vec<[usize; 3]>,
     pub s: [usize; 6],
     pub a_C: [usize; 6],
     /// In [`STATUS`] order.
@@ -157,6 +162,10 @@ impl Schema {
         let seg = POSE.map(|a| push(format!("seg_{a}")));
         let est = POSE.map(|a| push(format!("est_{a}")));
         let sensor_C = WRENCH.map(|a| push(format!("sensor_C_{a}")));
+        let raw_S = WRENCH.map(|a| push(format!("raw_S_{a}")));
+        let true_C = WRENCH.map(|a| push(format!("true_C_{a}")));
+        let sense_err_C = WRENCH.map(|a| push(format!("sense_err_C_{a}")));
+        let pose_err_C = POSE.map(|a| push(format!("pose_err_C_{a}")));
         let sources = (self.source_names().iter())
             .map(|s| SOURCE.map(|a| push(format!("{s}_{a}"))))
             .collect();
@@ -165,6 +174,7 @@ impl Schema {
                 [
                     push(format!("cyl{k}_stroke_m")),
                     push(format!("cyl{k}_force_n")),
+                    push(format!("cyl{k}_stroke_sensed_m")),
                 ]
             })
             .collect();
@@ -180,6 +190,10 @@ impl Schema {
             seg,
             est,
             sensor_C,
+            raw_S,
+            true_C,
+            sense_err_C,
+            pose_err_C,
             sources,
             cylinders,
             s,
@@ -262,6 +276,15 @@ pub struct SourceRecord {
     pub penetration_m: Real,
 }
 
+/// Sensing beside truth at a sample (see the module's table).
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Sensing {
+    pub raw_S: [Real; 6],
+    pub true_C: [Real; 6],
+    pub sense_err_C: [Real; 6],
+    pub pose_err_C: [Real; 6],
+}
+
 /// The controller's and the checks' flags at a sample.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Status {
@@ -287,10 +310,11 @@ pub struct Record<'a> {
     pub seg: [Real; 6],
     pub est: [Real; 6],
     pub sensor_C: [Real; 6],
+    pub sensing: Sensing,
     /// `[ring, tip0, ...]`.
     pub sources: &'a [SourceRecord],
-    /// Per acting cylinder `(stroke_m, force_n)`.
-    pub cylinders: &'a [(Real, Real)],
+    /// Per acting cylinder `(stroke_m, force_n, sensed stroke_m)`.
+    pub cylinders: &'a [(Real, Real, Real)],
     pub s: [Real; 6],
     pub a_C: [Real; 6],
     pub status: Status,
@@ -306,14 +330,17 @@ impl Record<'_> {
         out.extend_from_slice(&self.seg);
         out.extend_from_slice(&self.est);
         out.extend_from_slice(&self.sensor_C);
+        let g = &self.sensing;
+        for v in [&g.raw_S, &g.true_C, &g.sense_err_C, &g.pose_err_C] {
+            out.extend_from_slice(v);
+        }
         for s in self.sources {
             out.extend_from_slice(&s.force_W);
             out.extend_from_slice(&s.point_W);
             out.push(s.penetration_m);
         }
-        for &(stroke, force) in self.cylinders {
-            out.push(stroke);
-            out.push(force);
+        for &(stroke, force, sensed) in self.cylinders {
+            out.extend_from_slice(&[stroke, force, sensed]);
         }
         out.extend_from_slice(&self.s);
         out.extend_from_slice(&self.a_C);
@@ -333,52 +360,5 @@ impl Record<'_> {
 }
 
 #[cfg(test)]
-mod tests {
-    use super::*;
-
-    /// The paper erector's header as it was written before the schema existed (7 joints, q3
-    /// prismatic, 2 tips): the schema must reproduce it name for name.
-    #[test]
-    fn schema_reproduces_the_paper_header_and_indexes_it() {
-        use JointUnit::*;
-        let s = Schema::new(vec![Rad, Rad, Rad, M, Rad, Rad, Rad], 2);
-        let (h, c) = s.layout();
-        assert_eq!(h.len(), s.width());
-        assert_eq!(&h[..4], ["t_s", "mode", "q0_rad", "q1_rad"]);
-        assert_eq!(h[5], "q3_m");
-        assert_eq!(h[c.qd[3]], "qd3_m_s");
-        assert_eq!(h[c.tau[3]], "tau3_n");
-        assert_eq!(h[c.tau[4]], "tau4_nm");
-        assert_eq!(h[c.sources[2][6]], "tip1_pen_m");
-        assert_eq!(h[c.cylinders[1][1]], "cyl1_force_n");
-        assert_eq!(h[c.face_angle()], "face_angle_rad");
-        assert_eq!(h.last().unwrap(), "faults");
-        assert_eq!(Schema::of_header(&h), Some(s.clone()));
-        // a permuted or truncated header is not a schema's
-        let mut p = h.clone();
-        p.swap(3, 4);
-        assert_eq!(Schema::of_header(&p), None);
-        assert_eq!(Schema::of_header(&h[..h.len() - 1]), None);
-        // the record writes exactly one value per numeric column
-        let z = [0.0; 7];
-        let src = [SourceRecord::default(); 3];
-        let r = Record {
-            t: 0.0,
-            mode: Mode::Free,
-            q: &z,
-            qd: &z,
-            tau: &z,
-            seg: [0.0; 6],
-            est: [0.0; 6],
-            sensor_C: [0.0; 6],
-            sources: &src,
-            cylinders: &[(0.0, 0.0); 2],
-            s: [0.0; 6],
-            a_C: [0.0; 6],
-            status: Status::default(),
-        };
-        let mut v = Vec::new();
-        r.values_into(&mut v);
-        assert_eq!(v.len() + 2, h.len());
-    }
-}
+#[path = "schema_tests.rs"]
+mod tests;
