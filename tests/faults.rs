@@ -145,7 +145,16 @@ fn ft_frozen_falls_back_to_position_control() {
 /// tips touch (4.8 s), instead of pushing harder against a reading that cannot rise.
 #[test]
 fn ft_saturation_falls_back() {
-    let r = run("sat", &["sensor.range_force_n=300", "sim.t_end_s=7"]);
+    // the ideal sensor: a flange sensor of 300 N range could not carry the segment's 11.8 kN
+    // weight at all (it saturates from the start, as a real one would)
+    let r = run(
+        "sat",
+        &[
+            "sensor.range_force_n=300",
+            "sim.t_end_s=7",
+            "sensor.model=\"ideal\"",
+        ],
+    );
     let t_fb = r.f("t_ft_fallback_s").expect("fallback");
     assert!((4.8..5.0).contains(&t_fb), "fallback at {t_fb}");
     assert!(r.rows.iter().any(|x| bit(x, fault_bits::FT_SATURATED)));
@@ -212,9 +221,12 @@ fn tip_retreat_releases_smoothly() {
     // released at 6.05 s, faded by 6.55 s
     assert!(r.between(6.56, 8.0).all(|x| x["S_y"] == 0.0));
     assert!(
-        r.between(6.1, 8.0).all(|x| x["sensor_C_fy_n"] == 0.0),
+        r.between(6.1, 8.0).all(|x| x["true_C_fy_n"] == 0.0),
         "contact regained"
     );
+    // the flange reading, compensated with the identified mass, stays inside eq. (16)'s
+    // dead band (20 N) without contact (measured: 0.004 N)
+    assert!(r.between(6.1, 8.0).all(|x| x["sensor_C_fy_n"].abs() < 20.0));
     assert!(r.between(6.0, 8.0).all(|x| bit(x, fault_bits::TIP_RETREAT)));
     assert_eq!(r.f("saturated_samples"), Some(0.0));
 }

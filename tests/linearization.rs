@@ -36,6 +36,9 @@ fn one_step_check(path: &str, point: &str) {
             "model_error.enabled=false".into(),
             "controller.dob_hz=0".into(),
             format!("controller.control_point=\"{point}\""),
+            // a zero F/T reading means no contact only for the ideal sensor (a flange
+            // reading that omits the weight would be compensated into a 12 kN push)
+            "sensor.model=\"ideal\"".into(),
         ],
     )
     .unwrap();

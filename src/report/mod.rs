@@ -1,6 +1,8 @@
 //! Run metrics (docs/DESIGN.md §8), accumulated sample by sample (nothing buffered), the pass
 //! criteria, and the summary written to `summary.json`.
 
+pub mod sensing;
+
 use crate::Real;
 
 /// The paper's precision (§4), the pass criteria of every run.
@@ -99,11 +101,15 @@ pub struct Summary {
     /// Rows of the run's `trace.csv` (the manifest readers check it against), when written.
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub trace_rows: Option<usize>,
+    /// What the controller used against the truth while in contact ([`sensing`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub sensing: Option<sensing::SensingSummary>,
 }
 
 /// Streaming accumulator of the §8 metrics.
 #[derive(Debug, Clone, Default)]
 pub struct Metrics {
+    pub sensing: sensing::SensingStats,
     pub t_cyl: Option<Real>,
     pub t_ring: Option<Real>,
     fy: Welford,
@@ -387,6 +393,7 @@ impl Summary {
             face_gap_max_after_flush_m: m.face_gap_max_after_flush,
             t_ring_lost_s: m.t_ring_lost,
             trace_rows: None,
+            sensing: m.sensing.summary(),
         }
     }
 }

@@ -4,6 +4,7 @@
 use super::Built;
 use crate::control::Controller;
 use crate::model::Iso;
+use crate::report::sensing::SenseSample;
 use crate::report::{FinalState, Metrics, Sample};
 use crate::scenario::fault_bits;
 use crate::scene::acting_constraint_frame;
@@ -36,6 +37,7 @@ pub(super) struct Loop<'a> {
     pub(super) cylinders: Vec<(Real, Real, Real)>,
     pub(super) tips_W: Vec<V3>,
     pub(super) acting_W: Vec<V3>,
+    pub(super) stroke_err: Vec<Real>,
     /// Free joints (checked for health; locked ones do not move).
     pub(super) free: Vec<usize>,
     pub(super) dt_ctrl: Real,
@@ -67,6 +69,7 @@ impl<'a> Loop<'a> {
             cylinders: vec![(0.0, 0.0, 0.0); n_tips],
             tips_W: vec![V3::zeros(); n_tips],
             acting_W: Vec::with_capacity(n_tips),
+            stroke_err: vec![0.0; n_tips],
             free,
             dt_ctrl: sc.sim.dt_s * every as Real,
             ctrl,
@@ -151,6 +154,19 @@ impl<'a> Loop<'a> {
             face_gap: fg,
             f_d: self.b.scenario.controller.f_d_n,
         });
+        let q_est =
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(st.R_WT));
+        let sensing = sensing_beside_truth(st, &truth, &x_wt, &q_est);
+        if tip_f > 1.0 || ring_f > 1.0 {
+            for (a, e) in self.stroke_err.iter_mut().enumerate() {
+                *e = self.meas.strokes[a] - truth.stroke(a);
+            }
+            self.metrics.sensing.push(&SenseSample {
+                wrench_err_C: &sensing.sense_err_C,
+                pose_err_C: &sensing.pose_err_C,
+                stroke_err: &self.stroke_err,
+            });
+        }
         let Some(w) = trace else {
             return Ok(());
         };
@@ -168,9 +184,6 @@ impl<'a> Loop<'a> {
                 self.meas.strokes[a],
             );
         }
-        let q_est =
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(st.R_WT));
-        let sensing = sensing_beside_truth(st, &truth, &x_wt, &q_est);
         let rv0 = self.X_WT0.rotation;
         let pose6 = |p: &V3, r: &UnitQuaternion<Real>| {
             let rv = (r * rv0.inverse()).scaled_axis();

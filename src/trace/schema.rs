@@ -264,7 +264,8 @@ impl Schema {
     }
 
     pub fn width(&self) -> usize {
-        2 + 3 * self.joints.len() + 18 + 7 * (1 + self.tips) + 2 * self.tips + 12 + STATUS.len()
+        // poses and wrenches: seg, est, sensor_C, raw_S, true_C, sense_err_C, pose_err_C
+        2 + 3 * self.joints.len() + 42 + 7 * (1 + self.tips) + 3 * self.tips + 12 + STATUS.len()
     }
 }
 

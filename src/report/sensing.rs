@@ -1,0 +1,99 @@
+//! The `sensing` block of `summary.json` (issue 15): how far what the controller uses is
+//! from the truth while in contact (a tip or the ring carrying > 1 N): RMS and worst of the
+//! compensated wrench's error in C, of the estimated pose's error along C, and of the
+//! stroke readings.
+use crate::trace::schema::{POSE, WRENCH};
+use crate::Real;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+
+/// RMS and worst (largest magnitude) of one error.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ErrorStat {
+    pub rms: Real,
+    pub worst: Real,
+}
+
+/// The `sensing` block: per wrench axis (`fx_n` ... in C), per pose axis (`x_m` ... along
+/// C), and the strokes (every acting cylinder), over the samples in contact.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct SensingSummary {
+    pub samples: u64,
+    pub wrench_C: BTreeMap<String, ErrorStat>,
+    pub pose_C: BTreeMap<String, ErrorStat>,
+    pub stroke_m: ErrorStat,
+}
+
+/// One sample's errors (compensated − true wrench, estimate − truth pose, sensed − true
+/// strokes).
+#[derive(Debug, Clone, Copy)]
+pub struct SenseSample<'a> {
+    pub wrench_err_C: &'a [Real; 6],
+    pub pose_err_C: &'a [Real; 6],
+    pub stroke_err: &'a [Real],
+}
+
+#[derive(Debug, Clone, Copy, Default)]
+struct Acc {
+    sq: Real,
+    worst: Real,
+    n: u64,
+}
+
+impl Acc {
+    fn push(&mut self, e: Real) {
+        if e.is_finite() {
+            self.sq += e * e;
+            self.n += 1;
+            if e.abs() > self.worst.abs() {
+                self.worst = e;
+            }
+        }
+    }
+    fn stat(&self) -> ErrorStat {
+        ErrorStat {
+            rms: (self.sq / self.n.max(1) as Real).sqrt(),
+            worst: self.worst,
+        }
+    }
+}
+
+/// The accumulator (no allocation per sample).
+#[derive(Debug, Clone, Default)]
+pub struct SensingStats {
+    samples: u64,
+    wrench: [Acc; 6],
+    pose: [Acc; 6],
+    stroke: Acc,
+}
+
+impl SensingStats {
+    pub fn push(&mut self, s: &SenseSample) {
+        self.samples += 1;
+        for k in 0..6 {
+            self.wrench[k].push(s.wrench_err_C[k]);
+            self.pose[k].push(s.pose_err_C[k]);
+        }
+        for e in s.stroke_err {
+            self.stroke.push(*e);
+        }
+    }
+
+    /// The block, if any sample was in contact.
+    pub fn summary(&self) -> Option<SensingSummary> {
+        (self.samples > 0).then(|| SensingSummary {
+            samples: self.samples,
+            wrench_C: WRENCH
+                .iter()
+                .zip(&self.wrench)
+                .map(|(k, a)| (k.to_string(), a.stat()))
+                .collect(),
+            pose_C: POSE
+                .iter()
+                .zip(&self.pose)
+                .map(|(k, a)| (k.to_string(), a.stat()))
+                .collect(),
+            stroke_m: self.stroke.stat(),
+        })
+    }
+}
