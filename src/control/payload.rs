@@ -117,7 +117,12 @@ impl PayloadCompensation {
                 return self.compensate_now(raw, &model, scale);
             }
         }
-        self.last = raw - model - self.offset.unwrap_or_else(Vector6::zeros);
+        self.last = match (self.setup.tare, self.offset) {
+            // until the tare has zeroed it the reading is not used (reads zero): the model's
+            // payload error would act on the arm as a phantom contact (829 N at seed 1)
+            (Some(_), None) => Vector6::zeros(),
+            (_, offset) => raw - model - offset.unwrap_or_else(Vector6::zeros),
+        };
         self.last
     }
 
@@ -178,7 +183,10 @@ mod tests {
         let mut c = PayloadCompensation::new(setup(Some((0.0, 0.01))), 1e-3);
         for k in 0..10 {
             let r = c.compensate(k as Real * 1e-3, &(weight + offset), false, &x);
-            assert!((r - offset).norm() < 1e-9, "before the tare ends");
+            assert!(
+                r.norm() == 0.0,
+                "before the tare ends the reading is not used"
+            );
         }
         let r = c.compensate(0.01, &(weight + offset), false, &x);
         assert!(r.norm() < 1e-9, "after the tare: {r}");
