@@ -23,6 +23,8 @@ pub struct ControlStatus {
     pub wrench_C: [Real; 6],
     /// The raw F/T reading in S, as supervised (held when suspect): [f; τ] about S.
     pub raw_S: [Real; 6],
+    /// The compensated reading in S, about S (the raw one for the ideal sensor).
+    pub comp_S: [Real; 6],
     /// Resolved acceleration in C.
     pub a_C: [Real; 6],
     /// Whether the F/T reading was held from an earlier sample (lost, frozen or saturated).

@@ -168,7 +168,7 @@ impl Controller {
     pub fn update(&mut self, m: &Measurements) -> &ControlStatus {
         let terms = self.model_terms(&m.q, &m.qd);
         let (p_C, R_WC) = self.constraint_frame(&m.strokes, &terms);
-        let (sensed, raw_S) = self.sense_wrench(m, &terms, &R_WC);
+        let (sensed, raw_S, comp_S) = self.sense_wrench(m, &terms, &R_WC);
         let (hold_laws, gain) = self.supervise(&sensed, &terms);
         let s_y = gain * self.select(sensed.F_C[1]);
         let (a_C, s) = self.laws(&terms, &sensed, p_C, &R_WC, s_y, hold_laws);
@@ -185,6 +185,7 @@ impl Controller {
             R_WT: terms.R_WT,
             wrench_C: [F[0], F[1], F[2], F[3], F[4], F[5]],
             raw_S,
+            comp_S,
             a_C: [a_C[0], a_C[1], a_C[2], a_C[3], a_C[4], a_C[5]],
             ft_held: sensed.held,
             ft_fallback: self.contact.fallback(),
@@ -194,44 +195,6 @@ impl Controller {
             tips_acting: self.acting_W.len(),
         };
         &self.status
-    }
-
-    /// Stage 2b: the supervised F/T reading, less the payload (flange sensor), moved to the
-    /// control point F (W) and into C. Also returns the raw reading `[f; τ]` in S.
-    fn sense_wrench(
-        &mut self,
-        m: &Measurements,
-        x: &Terms,
-        R_WC: &Matrix3<Real>,
-    ) -> (Sensed, [Real; 6]) {
-        let held = self.ft.check(&m.ft);
-        let (f, t) = (self.ft.force_S, self.ft.torque_S);
-        let raw = Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
-        let w = match &mut self.payload {
-            Some(p) => p.compensate(
-                m.t,
-                &raw,
-                held,
-                &payload::Motion {
-                    p_S: &x.p_S,
-                    R_WS: &x.R_WS,
-                    p_F: &x.p_F,
-                    twist_F: &x.twist,
-                },
-            ),
-            None => raw,
-        };
-        let f_W = x.R_WS * w.fixed_rows::<3>(0);
-        let t_F = x.R_WS * w.fixed_rows::<3>(3) + (x.p_S - x.p_F).cross(&f_W);
-        let rc = R_WC.transpose();
-        let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_F).iter()).copied());
-        let sensed = Sensed {
-            f_W,
-            t_F,
-            F_C,
-            held,
-        };
-        (sensed, [raw[0], raw[1], raw[2], raw[3], raw[4], raw[5]])
     }
 
     /// Stage 3: contact and F/T supervision. Returns (the laws' outputs held, the release's

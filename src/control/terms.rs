@@ -1,8 +1,9 @@
-//! Stages 1 and 2a of the controller: the model's terms at the control point, and the
-//! constraint frame from the tips that act.
-use super::{Controller, Terms};
+//! Stages 1, 2a and 2b of the controller: the model's terms at the control point, the
+//! constraint frame from the tips that act, the sensed wrench.
+use super::{payload, Controller, Sensed, Terms};
 use crate::dynamics::{jacobian, kinematics};
 use crate::scene::acting_constraint_frame;
+use crate::sensor::Measurements;
 use crate::Real;
 use nalgebra::{Matrix3, Matrix6, Rotation3, UnitQuaternion, Vector3, Vector6};
 
@@ -59,5 +60,45 @@ impl Controller {
             &x.R_WT,
             &mut self.acting_W,
         )
+    }
+
+    /// Stage 2b: the supervised F/T reading, less the payload (flange sensor), moved to the
+    /// control point F (W) and into C. Also returns the raw and the compensated readings
+    /// `[f; τ]` in S.
+    pub(super) fn sense_wrench(
+        &mut self,
+        m: &Measurements,
+        x: &Terms,
+        R_WC: &Matrix3<Real>,
+    ) -> (Sensed, [Real; 6], [Real; 6]) {
+        let held = self.ft.check(&m.ft);
+        let (f, t) = (self.ft.force_S, self.ft.torque_S);
+        let raw = Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
+        let w = match &mut self.payload {
+            Some(p) => p.compensate(
+                m.t,
+                &raw,
+                held,
+                &payload::Motion {
+                    p_S: &x.p_S,
+                    R_WS: &x.R_WS,
+                    p_F: &x.p_F,
+                    twist_F: &x.twist,
+                },
+            ),
+            None => raw,
+        };
+        let f_W = x.R_WS * w.fixed_rows::<3>(0);
+        let t_F = x.R_WS * w.fixed_rows::<3>(3) + (x.p_S - x.p_F).cross(&f_W);
+        let rc = R_WC.transpose();
+        let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_F).iter()).copied());
+        let sensed = Sensed {
+            f_W,
+            t_F,
+            F_C,
+            held,
+        };
+        let arr = |v: &Vector6<Real>| [v[0], v[1], v[2], v[3], v[4], v[5]];
+        (sensed, arr(&raw), arr(&w))
     }
 }

@@ -1,12 +1,14 @@
 //! The paper's figures from output directories: Fig. 9-11 of a run, Fig. 12 of a Monte
-//! Carlo with traces, the compare overlays, a sweep's pass/fail map.
+//! Carlo with traces, the compare overlays, a sweep's pass/fail map; Fig. 13 of a run: the
+//! sensed wrench against the truth.
 pub mod plot;
+mod sensing;
 
 use plot::{draw_map, drawing_failed, figure, read_columns, series, Panel, Series};
 use plotters::prelude::*;
 use std::path::Path;
 
-/// Fig. 9-11 of one run directory (with trace.csv).
+/// Fig. 9-11 and 13 of one run directory (with trace.csv).
 pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
     crate::output::check_run_dir(dir)?;
     let cols = [
@@ -103,6 +105,7 @@ pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
         "fig09_position".into(),
         "fig10_orientation".into(),
         "fig11_sensor".into(),
+        sensing::sensing_figure(dir)?,
     ])
 }
 

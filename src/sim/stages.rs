@@ -127,10 +127,12 @@ impl<'a> Loop<'a> {
             &x_wt.rotation.to_rotation_matrix().into_inner(),
             &mut self.acting_W,
         );
+        // the reading the controller uses (compensated for the flange sensor), in S
         let ft = &self.meas.ft;
+        let w = &st.comp_S;
         let r_ws = x_ws.rotation.to_rotation_matrix();
-        let fc = r_wc.transpose() * (r_ws * ft.force_S);
-        let tc = r_wc.transpose() * (r_ws * ft.torque_S);
+        let fc = r_wc.transpose() * (r_ws * V3::new(w[0], w[1], w[2]));
+        let tc = r_wc.transpose() * (r_ws * V3::new(w[3], w[4], w[5]));
         let tip_f = (0..truth.n_tips())
             .map(|a| truth.tip(a).force_W.norm())
             .fold(0.0, Real::max);
