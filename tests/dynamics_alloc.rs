@@ -103,6 +103,7 @@ fn controller_update_does_not_allocate() {
             inertia: true,
             tare: Some((0.0, 0.5)),
             identify_mass: true,
+            lowpass_hz: 50.0,
         }),
     };
     let mut ctrl = Controller::new(m, &sc.controller, setup);

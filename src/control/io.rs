@@ -21,7 +21,8 @@ pub struct ControlStatus {
     /// Sensed wrench on the segment in C, about the control point (`controller.control_point`:
     /// T, or the leading face centre): [f; τ].
     pub wrench_C: [Real; 6],
-    /// The raw F/T reading in S, as supervised (held when suspect): [f; τ] about S.
+    /// The F/T reading in S before compensation, as supervised (a suspect reading replaced
+    /// by the last good one): [f; τ] about S.
     pub raw_S: [Real; 6],
     /// The compensated reading in S, about S (the raw one for the ideal sensor).
     pub comp_S: [Real; 6],

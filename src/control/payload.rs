@@ -2,6 +2,7 @@
 //! own model says the payload below the sensor transmits (its weight and, optionally, its
 //! inertial wrench from the estimated motion), and a tare offset, as practised with real
 //! F/T sensors. The model is the controller's: as wrong as the rest of it (paper §3.7).
+use crate::dynamics::payload::transmitted_wrench;
 use crate::model::Body;
 use crate::Real;
 use nalgebra::{Matrix3, Vector3, Vector6};
@@ -21,6 +22,9 @@ pub struct PayloadSetup {
     /// needs the sensor's offset small against the weight and the payload at rest), and
     /// scale the model's mass and inertia to it.
     pub identify_mass: bool,
+    /// The sensor's own first-order low-pass (Hz; 0 = off), applied to the model's wrench
+    /// too: the reading's weight and inertial parts went through it, so the model's must.
+    pub lowpass_hz: Real,
 }
 
 /// The compensation's state: the estimated payload motion and the tare.
@@ -39,6 +43,8 @@ pub struct PayloadCompensation {
     pub offset: Option<Vector6<Real>>,
     /// The last compensated reading (what a held reading keeps).
     last: Vector6<Real>,
+    /// The low-passed model wrench.
+    filt: Option<Vector6<Real>>,
 }
 
 /// The controller's estimate of where the sensor is and how the segment moves.
@@ -62,6 +68,7 @@ impl PayloadCompensation {
             mass_scale: 1.0,
             offset: None,
             last: Vector6::zeros(),
+            filt: None,
         }
     }
 
@@ -82,19 +89,37 @@ impl PayloadCompensation {
         let v_c = x.twist_F.fixed_rows::<3>(0) + w.cross(&(c_W - x.p_F));
         let (mut a, mut alpha) = (V3::zeros(), V3::zeros());
         if let Some((pv, pw)) = self.prev {
-            if self.setup.inertia {
-                a = (v_c - pv) / self.dt;
-                alpha = (w - pw) / self.dt;
-            }
+            a = (v_c - pv) / self.dt;
+            alpha = (w - pw) / self.dt;
         }
         self.prev = Some((v_c, w));
+        // without inertial compensation the motion is left out altogether (weight only)
+        let omega = if self.setup.inertia { w } else { V3::zeros() };
+        if !self.setup.inertia {
+            (a, alpha) = (V3::zeros(), V3::zeros());
+        }
         let k = self.mass_scale;
         let i_w = x.R_WS * p.inertia * x.R_WS.transpose() * k;
-        let f_p = (self.setup.gravity_W - a) * (p.mass * k);
-        let t_p = (c_W - x.p_S).cross(&f_p) - (i_w * alpha + w.cross(&(i_w * w)));
+        let (f_p, t_p) = transmitted_wrench(
+            p.mass * k,
+            &c_W,
+            x.p_S,
+            &i_w,
+            &a,
+            &alpha,
+            &omega,
+            &self.setup.gravity_W,
+        );
         let rt = x.R_WS.transpose();
         let (f_S, t_S) = (rt * f_p, rt * t_p);
-        let model = Vector6::new(f_S.x, f_S.y, f_S.z, t_S.x, t_S.y, t_S.z);
+        let mut model = Vector6::new(f_S.x, f_S.y, f_S.z, t_S.x, t_S.y, t_S.z);
+        if self.setup.lowpass_hz > 0.0 {
+            // the sensor's discretisation (sensor/ft.rs), started on the first value
+            let k = 1.0 - (-std::f64::consts::TAU * self.setup.lowpass_hz * self.dt).exp();
+            let y = self.filt.get_or_insert(model);
+            *y += (model - *y) * k;
+            model = *y;
+        }
         if held {
             return self.last;
         }
@@ -109,7 +134,11 @@ impl PayloadCompensation {
                 let mut scale = 1.0;
                 if self.setup.identify_mass {
                     let w = raw_m.fixed_rows::<3>(0).norm() / self.setup.gravity_W.norm();
-                    scale = w / p.mass;
+                    // a reading 20% off the model's weight is no payload at rest (a contact
+                    // or a swing in the window): the model's mass is kept
+                    if (w / p.mass - 1.0).abs() <= 0.2 {
+                        scale = w / p.mass;
+                    }
                 }
                 // the model's wrench is linear in the mass and inertia it is scaled by
                 self.offset = Some(raw_m - model_m * scale);
@@ -155,6 +184,7 @@ mod tests {
             inertia: true,
             tare,
             identify_mass: false,
+            lowpass_hz: 0.0,
         }
     }
 

@@ -11,6 +11,7 @@ pub mod crba;
 pub mod jacobian;
 pub mod kinematics;
 pub mod linalg;
+pub mod payload;
 pub mod rnea;
 pub mod spatial;
 

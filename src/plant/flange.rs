@@ -9,18 +9,17 @@
 //! step, which made the compensated loop unstable), the wrench it exerts on the sensor is
 //! `F = F_c + m g − m a`, `τ_o = τ_c,o + (c − o) × (m g − m a) − (I α + ω × I ω)`.
 use super::multibody::Multibody;
-use crate::dynamics::{jacobian, kinematics, DynData};
+use crate::dynamics::{jacobian, kinematics, payload, DynData};
 use crate::model::{Body, RobotModel};
 use crate::Real;
-use nalgebra::{Matrix3, Point3, Vector3};
+use nalgebra::{Matrix3, Vector3};
 
 type V3 = Vector3<Real>;
 
 /// The payload below the flange and its motion over the last step.
 #[derive(Debug, Clone)]
 pub struct Flange {
-    /// The sensor's URDF link, and its frame in `model` (the truth's description).
-    link: usize,
+    /// The sensor's frame in `model` (the truth's description).
     frame: usize,
     model: RobotModel,
     data: DynData,
@@ -39,9 +38,8 @@ pub struct Flange {
 }
 
 impl Flange {
-    pub fn new(model: &RobotModel, frame: usize, link: usize, payload: &Body) -> Flange {
+    pub fn new(model: &RobotModel, frame: usize, payload: &Body) -> Flange {
         Flange {
-            link,
             frame,
             data: DynData::new(model),
             q: vec![0.0; model.nq()],
@@ -83,16 +81,22 @@ impl Flange {
     }
 
     /// The wrench transmitted to the sensor about `o` (W), given the contact wrench on the
-    /// payload about `o` and gravity `g`.
-    pub fn wrench_about(&self, mb: &Multibody, o: &V3, contact: (V3, V3), g: &V3) -> (V3, V3) {
-        let x = mb.link_pose(self.link);
-        let c = x.transform_point(&Point3::from(self.com_L)).coords;
-        let r = x.rotation.to_rotation_matrix();
-        let i_w = r.matrix() * self.inertia_L * r.matrix().transpose();
-        let f_p = (g - self.accel) * self.mass;
-        let f = contact.0 + f_p;
-        let t = contact.1 + (c - o).cross(&f_p)
-            - (i_w * self.alpha + self.omega.cross(&(i_w * self.omega)));
-        (f, t)
+    /// payload about `o` and gravity `g`; the pose from the same kinematics as the velocities
+    /// (the state after the last step).
+    pub fn wrench_about(&self, o: &V3, contact: (V3, V3), g: &V3) -> (V3, V3) {
+        let x = kinematics::frame_pose(&self.model, &self.data, self.frame);
+        let c = x.pos + x.rot * self.com_L;
+        let i_w = x.rot * self.inertia_L * x.rot.transpose();
+        let (f, t) = payload::transmitted_wrench(
+            self.mass,
+            &c,
+            o,
+            &i_w,
+            &self.accel,
+            &self.alpha,
+            &self.omega,
+            g,
+        );
+        (contact.0 + f, contact.1 + t)
     }
 }

@@ -67,17 +67,11 @@ impl Plant {
         }
     }
 
-    /// Tracks the motion of `payload` (mass properties in `link`'s frame: what hangs below
-    /// the flange sensor at URDF link `link`, frame `frame` of `model`, the truth's
-    /// description), for [`Truth::flange_wrench_about`].
-    pub fn track_flange(
-        &mut self,
-        model: &RobotModel,
-        frame: usize,
-        link: usize,
-        payload: &crate::model::Body,
-    ) {
-        let mut f = flange::Flange::new(model, frame, link, payload);
+    /// Tracks the motion of `payload` (mass properties in the frame of the flange sensor's
+    /// link, frame `frame` of `model`, the truth's description: what hangs below it), for
+    /// [`Truth::flange_wrench_about`].
+    pub fn track_flange(&mut self, model: &RobotModel, frame: usize, payload: &crate::model::Body) {
+        let mut f = flange::Flange::new(model, frame, payload);
         f.update(&self.mb, self.mb.dt());
         self.flange = Some(f);
     }
@@ -257,7 +251,7 @@ impl Truth<'_> {
         match &self.p.flange {
             Some(f) => {
                 let g = self.p.mb.world.gravity;
-                f.wrench_about(&self.p.mb, o, c, &V3::new(g.x, g.y, g.z))
+                f.wrench_about(o, c, &V3::new(g.x, g.y, g.z))
             }
             None => c,
         }

@@ -15,10 +15,15 @@ pub struct ErrorStat {
 }
 
 /// The `sensing` block: per wrench axis (`fx_n` ... in C), per pose axis (`x_m` ... along
-/// C), and the strokes (every acting cylinder), over the samples in contact.
+/// C), and the strokes (all acting cylinders together), over the samples in contact.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct SensingSummary {
     pub samples: u64,
+    /// Samples whose compensated reading was not finite (left out of the statistics).
+    pub non_finite: u64,
+    /// The true contact force along C.y, mean over the samples in contact (N): what the
+    /// compensated reading's regulation achieved.
+    pub true_force_y_mean_n: Real,
     pub wrench_C: BTreeMap<String, ErrorStat>,
     pub pose_C: BTreeMap<String, ErrorStat>,
     pub stroke_m: ErrorStat,
@@ -29,6 +34,7 @@ pub struct SensingSummary {
 #[derive(Debug, Clone, Copy)]
 pub struct SenseSample<'a> {
     pub wrench_err_C: &'a [Real; 6],
+    pub true_fy: Real,
     pub pose_err_C: &'a [Real; 6],
     pub stroke_err: &'a [Real],
 }
@@ -62,6 +68,8 @@ impl Acc {
 #[derive(Debug, Clone, Default)]
 pub struct SensingStats {
     samples: u64,
+    non_finite: u64,
+    true_fy_sum: Real,
     wrench: [Acc; 6],
     pose: [Acc; 6],
     stroke: Acc,
@@ -70,6 +78,10 @@ pub struct SensingStats {
 impl SensingStats {
     pub fn push(&mut self, s: &SenseSample) {
         self.samples += 1;
+        self.true_fy_sum += s.true_fy;
+        if s.wrench_err_C.iter().any(|e| !e.is_finite()) {
+            self.non_finite += 1;
+        }
         for k in 0..6 {
             self.wrench[k].push(s.wrench_err_C[k]);
             self.pose[k].push(s.pose_err_C[k]);
@@ -83,6 +95,8 @@ impl SensingStats {
     pub fn summary(&self) -> Option<SensingSummary> {
         (self.samples > 0).then(|| SensingSummary {
             samples: self.samples,
+            non_finite: self.non_finite,
+            true_force_y_mean_n: self.true_fy_sum / self.samples as Real,
             wrench_C: WRENCH
                 .iter()
                 .zip(&self.wrench)

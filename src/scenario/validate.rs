@@ -10,6 +10,17 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     validate_geometry(sc, file)?;
     let e = |k: &str, v: f64, want: &str| Err(err(file, format!("{k} = {v}: must be {want}")));
     let c = &sc.controller;
+    let sn = &sc.sensor;
+    if sn.model == super::SensorModel::Flange && sn.tare && sn.tare_duration_s < 1.0 / c.rate_hz {
+        return e(
+            "sensor.tare_duration_s",
+            sn.tare_duration_s,
+            &format!(
+                ">= one controller period (1 / controller.rate_hz = {})",
+                1.0 / c.rate_hz
+            ),
+        );
+    }
     if !(c.dob_hz.is_finite() && c.dob_hz >= 0.0 && c.dob_hz <= c.rate_hz / 20.0) {
         return e(
             "controller.dob_hz",

@@ -133,7 +133,7 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
                     why,
                 })?;
         let frame = nominal.frame_id(&sc.robot.sensor_link)?;
-        plant.track_flange(&nominal, frame, sensor_link, &payload);
+        plant.track_flange(&nominal, frame, &payload);
     }
     check_fault_tips(sc, plant.truth().n_tips())?;
     let segment_frame = nominal.frame_id(&sc.robot.segment_link)?;
@@ -276,6 +276,7 @@ impl Built {
             gravity_W: m.gravity,
             inertia: s.compensate_inertia,
             identify_mass: s.identify_mass,
+            lowpass_hz: s.lowpass_hz,
             tare: s
                 .tare
                 .then_some((s.tare_start_s, s.tare_start_s + s.tare_duration_s)),

@@ -165,6 +165,7 @@ impl<'a> Loop<'a> {
             }
             self.metrics.sensing.push(&SenseSample {
                 wrench_err_C: &sensing.sense_err_C,
+                true_fy: sensing.true_C[1],
                 pose_err_C: &sensing.pose_err_C,
                 stroke_err: &self.stroke_err,
             });
