@@ -5,7 +5,7 @@ D = os.path.dirname(os.path.abspath(__file__))
 def load(p):
     return json.load(open(os.path.join(D, p)))
 
-print("| controller | sensor | slot | pass | face angle (mrad) | in-plane (mm) | f_y mean, reading / true (N) | wrench error in contact: f_y rms / worst (N) | f_x rms (N) | f_z rms (N) | τ_x rms / worst (N m) |")
+print("| controller | sensor | slot | pass | face angle (mrad) | in-plane (mm) | f_y mean in contact: reading / true (N) | wrench error in contact: f_y rms / worst (N) | f_x rms (N) | f_z rms (N) | τ_x rms / worst (N m) |")
 print("|---|---|---|---|---|---|---|---|---|---|---|")
 for ctrl in ["ours", "paper"]:
     for s in ["ideal", "flange_tare", "flange_notare"]:
@@ -16,8 +16,8 @@ for ctrl in ["ours", "paper"]:
             r = load(p)
             w = (r.get("sensing") or {}).get("wrench_C", {})
             g = lambda k, f: w.get(k, {}).get(f, float("nan"))
-            fy = r.get("force_y_mean_n")
-            tfy = (r.get("sensing") or {}).get("true_force_y_mean_n")
+            sg = r.get("sensing") or {}
+            fy, tfy = sg.get("reading_force_y_mean_n"), sg.get("true_force_y_mean_n")
             print(f"| {ctrl} | {s} | {deg}° | {r['pass']} | {1e3*r['face_angle_final_rad']:.2f} | "
                   f"{1e3*r['inplane_error_final_m']:.1f} | {fy if fy is None else round(fy,1)} / {tfy if tfy is None else round(tfy,1)} | "
                   f"{g('fy_n','rms'):.2f} / {g('fy_n','worst'):.1f} | {g('fx_n','rms'):.2f} | {g('fz_n','rms'):.2f} | "

@@ -21,9 +21,11 @@ pub struct SensingSummary {
     pub samples: u64,
     /// Samples whose compensated reading was not finite (left out of the statistics).
     pub non_finite: u64,
-    /// The true contact force along C.y, mean over the samples in contact (N): what the
-    /// compensated reading's regulation achieved.
+    /// The true contact force along C.y and the compensated reading's, means over the same
+    /// samples in contact (the tips' impact included) (N): what the regulation of the
+    /// reading achieved in truth.
     pub true_force_y_mean_n: Real,
+    pub reading_force_y_mean_n: Real,
     pub wrench_C: BTreeMap<String, ErrorStat>,
     pub pose_C: BTreeMap<String, ErrorStat>,
     pub stroke_m: ErrorStat,
@@ -70,6 +72,7 @@ pub struct SensingStats {
     samples: u64,
     non_finite: u64,
     true_fy_sum: Real,
+    reading_fy_sum: Real,
     wrench: [Acc; 6],
     pose: [Acc; 6],
     stroke: Acc,
@@ -79,6 +82,7 @@ impl SensingStats {
     pub fn push(&mut self, s: &SenseSample) {
         self.samples += 1;
         self.true_fy_sum += s.true_fy;
+        self.reading_fy_sum += s.true_fy + s.wrench_err_C[1];
         if s.wrench_err_C.iter().any(|e| !e.is_finite()) {
             self.non_finite += 1;
         }
@@ -97,6 +101,7 @@ impl SensingStats {
             samples: self.samples,
             non_finite: self.non_finite,
             true_force_y_mean_n: self.true_fy_sum / self.samples as Real,
+            reading_force_y_mean_n: self.reading_fy_sum / self.samples as Real,
             wrench_C: WRENCH
                 .iter()
                 .zip(&self.wrench)
