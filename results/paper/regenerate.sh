@@ -6,7 +6,7 @@ cargo build --release -q
 E=./target/release/erector
 # the paper's controller exactly (§3.7), against paper.toml's additions
 PAPER="--set controller.dob_hz=0 --set controller.control_point=cog --set controller.impedance.p_li=500 --set controller.impedance.d_li=250"
-$E run --force scenarios/paper.toml --quiet || [ $? -eq 1 ]                                  # engine, perturbed (reference)
+$E run --force scenarios/paper.toml --quiet --out results/paper || [ $? -eq 1 ]                                  # engine, perturbed (reference)
 $E run --force scenarios/paper.toml --quiet --contact analytic --out results/paper/analytic || [ $? -eq 1 ]
 $E run --force scenarios/paper.toml --quiet --set model_error.enabled=false --out results/paper/engine_nominal || [ $? -eq 1 ]
 $E run --force scenarios/paper.toml --quiet --contact analytic --set model_error.enabled=false --out results/paper/analytic_nominal || [ $? -eq 1 ]

@@ -14,7 +14,7 @@ use std::path::{Path, PathBuf};
 #[derive(Args, Debug)]
 pub struct CompareArgs {
     pub scenario: PathBuf,
-    /// Output directory (default results/<scenario name>-compare/).
+    /// Output directory (default runs/<scenario name>-compare/).
     #[arg(long)]
     pub out: Option<PathBuf>,
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -86,7 +86,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let out = a
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from("results").join(format!("{}-compare", sc.name)));
+        .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", sc.name)));
     if a.replay {
         super::replay::require_rerun(&out)?;
     }

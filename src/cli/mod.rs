@@ -36,7 +36,7 @@ pub enum Command {
     Run(run::RunArgs),
     /// Monte Carlo over the controller-model error (paper Fig. 12): DIR/runs.csv, summary.json.
     ///
-    /// Example: erector montecarlo scenarios/paper.toml --runs 50 --jobs 2 --out results/montecarlo
+    /// Example: erector montecarlo scenarios/paper.toml --runs 50 --jobs 2 --out runs/mc
     Montecarlo(montecarlo::MonteCarloArgs),
     /// Merge shard outputs (montecarlo --shard I/K) into one result, identical to the unsharded run.
     ///
@@ -44,7 +44,7 @@ pub enum Command {
     Merge(merge::MergeArgs),
     /// The same scenario and seed in engine and analytic contact, side by side.
     ///
-    /// Example: erector compare scenarios/paper.toml --out results/compare
+    /// Example: erector compare scenarios/paper.toml --out runs/compare
     Compare(compare::CompareArgs),
     /// Sweep scenario keys (lists, grids, Latin hypercube), optionally Monte Carlo per point.
     ///
@@ -56,12 +56,12 @@ pub enum Command {
     Bench(bench::BenchArgs),
     /// Draw the paper's figures (SVG and PNG) from a run, a Monte Carlo batch or a comparison.
     ///
-    /// Example: erector plot results/paper
+    /// Example: erector plot runs/paper (after `erector run scenarios/paper.toml`)
     Plot { dir: std::path::PathBuf },
     /// A Rerun recording (.rrd) of a finished run or compare: the 3D scene, forces and curves
     /// on one timeline (needs the `rerun` feature); `--stills OUTDIR`: PNG stills instead.
     ///
-    /// Example: erector replay results/paper -o paper.rrd
+    /// Example: erector replay runs/paper -o paper.rrd
     Replay(replay::ReplayArgs),
     /// Validate a scenario and its URDF without running (exit 0 or 2).
     ///

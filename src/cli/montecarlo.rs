@@ -22,7 +22,7 @@ pub struct MonteCarloArgs {
     /// Run only shard I of K (runs with index % K == I), e.g. --shard 0/3.
     #[arg(long)]
     pub shard: Option<String>,
-    /// Output directory (default results/<scenario name>-montecarlo/).
+    /// Output directory (default runs/<scenario name>-montecarlo/).
     #[arg(long)]
     pub out: Option<PathBuf>,
     #[arg(long = "set", value_name = "KEY=VALUE")]
@@ -73,7 +73,7 @@ pub fn run(a: MonteCarloArgs) -> anyhow::Result<()> {
     let out = a
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from("results").join(format!("{}-montecarlo", sc.name)));
+        .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-montecarlo", sc.name)));
     let indices = batch::shard_indices(a.runs, shard);
     let meta = serde_json::json!({
         "kind": "montecarlo", "scenario": sc.name,

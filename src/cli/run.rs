@@ -12,7 +12,7 @@ use std::path::{Path, PathBuf};
 pub struct RunArgs {
     /// The scenario file (TOML).
     pub scenario: PathBuf,
-    /// Output directory (default results/<scenario name>/).
+    /// Output directory (default runs/<scenario name>/).
     #[arg(long)]
     pub out: Option<PathBuf>,
     /// Override a scenario value: --set ring.rot_x_rad=0.08 (repeatable).
@@ -49,7 +49,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let out = a
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from("results").join(&sc.name));
+        .unwrap_or_else(|| PathBuf::from("runs").join(&sc.name));
     if a.replay {
         super::replay::require_rerun(&out)?;
     }

@@ -14,7 +14,7 @@ pub struct SweepArgs {
     /// Run only shard I of K (runs with index % K == I).
     #[arg(long)]
     pub shard: Option<String>,
-    /// Output directory (default results/<sweep name>/).
+    /// Output directory (default runs/<sweep name>/).
     #[arg(long)]
     pub out: Option<PathBuf>,
     #[arg(long)]
@@ -55,7 +55,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
     let out = a
         .out
         .clone()
-        .unwrap_or_else(|| PathBuf::from("results").join(&sw.name));
+        .unwrap_or_else(|| PathBuf::from("runs").join(&sw.name));
     // the batch is its points' scenarios: a change to the base file or a --set is a new batch
     let mut hashes = String::new();
     for j in &all {
