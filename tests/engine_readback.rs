@@ -164,6 +164,24 @@ fn stroke_sensors_place_the_tips_where_the_engine_has_them() {
     assert!(side < 1e-7, "sideways {side} m");
 }
 
+/// Runs `b` to its end; at every controller sample, `f(true strokes, stroke readings)`,
+/// the truth read before the sample's step.
+fn each_sample_strokes(b: &mut erector::sim::Built, mut f: impl FnMut(&[f64], &[f64])) {
+    let mut r = Runner::new(b);
+    loop {
+        let tr = r.plant().truth();
+        let truth: Vec<f64> = (0..tr.n_tips()).map(|a| tr.stroke(a)).collect();
+        let t = r.t();
+        if !r.advance(None, &mut |_| {}).unwrap() {
+            break;
+        }
+        let m = r.measurements();
+        if (m.t - t).abs() <= 1e-12 {
+            f(&truth, &m.strokes); // else no sample at this step
+        }
+    }
+}
+
 /// The stroke sensors the controller reads: each reading is the true stroke plus the bias,
 /// rounded to the quantization step (so within half a step of stroke + bias), and with
 /// noise its scatter about that is the noise's standard deviation. 9 s of the paper run
@@ -176,21 +194,9 @@ fn stroke_readings_carry_bias_quantization_and_noise() {
         &format!("stroke.quantization_m={q}"),
         "sim.t_end_s=9",
     ]);
-    let mut r = Runner::new(&mut b);
     let (mut worst, mut n, mut distinct) = (0.0f64, 0, std::collections::BTreeSet::new());
-    loop {
-        let tr = r.plant().truth();
-        let truth: Vec<f64> = (0..tr.n_tips()).map(|a| tr.stroke(a)).collect();
-        let t = r.t();
-        if !r.advance(None, &mut |_| {}).unwrap() {
-            break;
-        }
-        let m = r.measurements();
-        if (m.t - t).abs() > 1e-12 {
-            continue; // no sample at this step
-        }
-        for (a, s) in truth.iter().enumerate() {
-            let v = m.strokes[a];
+    each_sample_strokes(&mut b, |truth, read| {
+        for (s, &v) in truth.iter().zip(read) {
             // a whole number of steps (to the rounding of the multiplication)
             assert!(
                 ((v / q) - (v / q).round()).abs() < 1e-9,
@@ -200,7 +206,7 @@ fn stroke_readings_carry_bias_quantization_and_noise() {
             distinct.insert((v / q).round() as i64);
             n += 1;
         }
-    }
+    });
     assert!(n > 10_000, "{n} readings");
     assert!(
         worst <= q / 2.0 + 1e-12,
@@ -217,26 +223,15 @@ fn stroke_readings_carry_bias_quantization_and_noise() {
         &format!("stroke.noise_m={noise}"),
         "sim.t_end_s=6",
     ]);
-    let mut r = Runner::new(&mut b);
     let (mut sum, mut sum2, mut n) = (0.0, 0.0, 0usize);
-    loop {
-        let tr = r.plant().truth();
-        let truth: Vec<f64> = (0..tr.n_tips()).map(|a| tr.stroke(a)).collect();
-        let t = r.t();
-        if !r.advance(None, &mut |_| {}).unwrap() {
-            break;
-        }
-        let m = r.measurements();
-        if (m.t - t).abs() > 1e-12 {
-            continue;
-        }
-        for (a, s) in truth.iter().enumerate() {
-            let e = m.strokes[a] - s - bias;
+    each_sample_strokes(&mut b, |truth, read| {
+        for (s, v) in truth.iter().zip(read) {
+            let e = v - s - bias;
             sum += e;
             sum2 += e * e;
             n += 1;
         }
-    }
+    });
     let mean = sum / n as f64;
     let sd = (sum2 / n as f64 - mean * mean).sqrt();
     // n = 12 000: the mean within 4 standard errors, the deviation within 5% (its standard

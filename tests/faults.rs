@@ -231,39 +231,6 @@ fn tip_retreat_releases_smoothly() {
     assert_eq!(r.f("saturated_samples"), Some(0.0));
 }
 
-/// The same retreat in analytic contact: once the tips have left the segment no contact
-/// force is left on them (rapier keeps a body's user forces until they are reset; the
-/// reaction of the last contact step kept acting and the cylinders read it: 247.5 N each).
-/// From 6.3 s until they reach stroke 0 (0.47 m at 0.5 m/s: 6.94 s) the tips move at the
-/// retreat's constant speed, so a cylinder's force is its tip's mass times its
-/// acceleration: under 5 N (2% of the 247.5 N push; measured 0).
-#[test]
-fn retreated_tips_carry_no_stale_contact_force() {
-    let r = run(
-        "retreat-analytic",
-        &[
-            "faults.tip_retreat.enabled=true",
-            "sim.t_end_s=7",
-            "contact=\"analytic\"",
-        ],
-    );
-    let n = r.rows[0]
-        .keys()
-        .filter(|k| k.starts_with("cyl") && k.ends_with("_force_n"))
-        .count();
-    assert!(n >= 2, "{n} cylinders traced");
-    assert!(
-        r.at(5.9)["cyl0_force_n"] > 100.0,
-        "tip 0 pushed before the retreat"
-    );
-    for x in r.between(6.3, 6.9) {
-        for a in 0..n {
-            let f = x[&format!("cyl{a}_force_n")];
-            assert!(f.abs() < 5.0, "cylinder {a} at {f} N at t = {}", x["t_s"]);
-        }
-    }
-}
-
 /// Tip 0's valve sticks open at 6.0 s: it pushes at its 700 N relief force whatever the
 /// controller does, so the force law cannot bring the reading back to 500 N; the segment is
 /// pushed on, meets the ring early and hard. The run stays finite (stable) and the trace

@@ -2,7 +2,8 @@
 use erector::scenario::{self, Scenario};
 use erector::sensor::{Encoders, FtSensor};
 use nalgebra::{Rotation3, Vector3};
-use std::process::Command;
+
+mod common;
 
 #[test]
 fn ft_sensor_rotates_into_s_and_applies_bias_noise_lowpass_dropout() {
@@ -108,23 +109,20 @@ fn encoders_quantize_and_keep_q0_exact() {
 fn diverging_run_keeps_trace_and_reports_unstable() {
     let out = std::env::temp_dir().join(format!("erector-diverge-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let st = Command::new(env!("CARGO_BIN_EXE_erector"))
-        .args([
-            "run",
-            "scenarios/paper.toml",
-            "--quiet",
-            "--set",
-            // 4000 × the paper's P_f: the contact loop runs away within 0.15 s of the tips
-            // touching (5, 1000 ×, now stays bounded: the contact release catches it)
-            "controller.force.p_f=20",
-            "--set",
-            "sim.t_end_s=7",
-            "--out",
-        ])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
+    let d = out.to_str().unwrap();
+    let st = common::erector(&[
+        "run",
+        "scenarios/paper.toml",
+        "--quiet",
+        "--set",
+        // 4000 × the paper's P_f: the contact loop runs away within 0.15 s of the tips
+        // touching (5, 1000 ×, now stays bounded: the contact release catches it)
+        "controller.force.p_f=20",
+        "--set",
+        "sim.t_end_s=7",
+        "--out",
+        d,
+    ]);
     assert_eq!(
         st.status.code(),
         Some(1),
@@ -158,21 +156,18 @@ fn diverging_run_keeps_trace_and_reports_unstable() {
 fn a_runaway_contact_force_makes_the_run_unstable() {
     let out = std::env::temp_dir().join(format!("erector-runaway-{}", std::process::id()));
     let _ = std::fs::remove_dir_all(&out);
-    let st = Command::new(env!("CARGO_BIN_EXE_erector"))
-        .args([
-            "run",
-            "scenarios/paper.toml",
-            "--quiet",
-            "--set",
-            "sim.max_contact_force_n=300",
-            "--set",
-            "sim.t_end_s=6",
-            "--out",
-        ])
-        .arg(&out)
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
+    let d = out.to_str().unwrap();
+    let st = common::erector(&[
+        "run",
+        "scenarios/paper.toml",
+        "--quiet",
+        "--set",
+        "sim.max_contact_force_n=300",
+        "--set",
+        "sim.t_end_s=6",
+        "--out",
+        d,
+    ]);
     assert_eq!(
         st.status.code(),
         Some(1),

@@ -39,8 +39,8 @@ pub struct PayloadCompensation {
     sum_model: Vector6<Real>,
     tare_n: u64,
     /// The identified mass over the model's (1 without identification).
-    pub mass_scale: Real,
-    pub offset: Option<Vector6<Real>>,
+    mass_scale: Real,
+    offset: Option<Vector6<Real>>,
     /// The last compensated reading (what a held reading keeps).
     last: Vector6<Real>,
     /// The low-passed model wrench.
@@ -98,10 +98,11 @@ impl PayloadCompensation {
         if !self.setup.inertia {
             (a, alpha) = (V3::zeros(), V3::zeros());
         }
-        let k = self.mass_scale;
-        let i_w = x.R_WS * p.inertia * x.R_WS.transpose() * k;
+        // the wrench at the model's own mass: it is linear in mass and inertia together, so
+        // the identified mass scales it after the filter (filter state and tare sums alike)
+        let i_w = x.R_WS * p.inertia * x.R_WS.transpose();
         let (f_p, t_p) = transmitted_wrench(
-            p.mass * k,
+            p.mass,
             &c_W,
             x.p_S,
             &i_w,
@@ -112,13 +113,13 @@ impl PayloadCompensation {
         );
         let rt = x.R_WS.transpose();
         let (f_S, t_S) = (rt * f_p, rt * t_p);
-        let mut model = Vector6::new(f_S.x, f_S.y, f_S.z, t_S.x, t_S.y, t_S.z);
+        let mut unit = Vector6::new(f_S.x, f_S.y, f_S.z, t_S.x, t_S.y, t_S.z);
         if self.setup.lowpass_hz > 0.0 {
             // the sensor's discretisation (sensor/ft.rs), started on the first value
             let k = 1.0 - (-std::f64::consts::TAU * self.setup.lowpass_hz * self.dt).exp();
-            let y = self.filt.get_or_insert(model);
-            *y += (model - *y) * k;
-            model = *y;
+            let y = self.filt.get_or_insert(unit);
+            *y += (unit - *y) * k;
+            unit = *y;
         }
         if held {
             return self.last;
@@ -126,44 +127,29 @@ impl PayloadCompensation {
         if let Some((t0, t1)) = self.setup.tare {
             if t >= t0 && t < t1 {
                 self.sum_raw += raw;
-                self.sum_model += model;
+                self.sum_model += unit;
                 self.tare_n += 1;
             } else if t >= t1 && self.offset.is_none() && self.tare_n > 0 {
                 let n = self.tare_n as Real;
                 let (raw_m, model_m) = (self.sum_raw / n, self.sum_model / n);
-                let mut scale = 1.0;
                 if self.setup.identify_mass {
                     let w = raw_m.fixed_rows::<3>(0).norm() / self.setup.gravity_W.norm();
                     // a reading 20% off the model's weight is no payload at rest (a contact
                     // or a swing in the window): the model's mass is kept
                     if (w / p.mass - 1.0).abs() <= 0.2 {
-                        scale = w / p.mass;
+                        self.mass_scale = w / p.mass;
                     }
                 }
-                // the model's wrench is linear in the mass and inertia it is scaled by
-                self.offset = Some(raw_m - model_m * scale);
-                self.mass_scale = scale;
-                return self.compensate_now(raw, &model, scale);
+                self.offset = Some(raw_m - model_m * self.mass_scale);
             }
         }
+        let model = unit * self.mass_scale;
         self.last = match (self.setup.tare, self.offset) {
             // until the tare has zeroed it the reading is not used (reads zero): the model's
             // payload error would act on the arm as a phantom contact (829 N at seed 1)
             (Some(_), None) => Vector6::zeros(),
             (_, offset) => raw - model - offset.unwrap_or_else(Vector6::zeros),
         };
-        self.last
-    }
-
-    /// The compensation on the sample the tare ends: the model rescaled to the identified
-    /// mass.
-    fn compensate_now(
-        &mut self,
-        raw: &Vector6<Real>,
-        model: &Vector6<Real>,
-        scale: Real,
-    ) -> Vector6<Real> {
-        self.last = raw - model * scale - self.offset.unwrap_or_else(Vector6::zeros);
         self.last
     }
 }

@@ -10,8 +10,9 @@ use std::path::Path;
 
 /// Fig. 9-11 and 13 of one run directory (with trace.csv).
 pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
-    crate::output::check_run_dir(dir)?;
-    let cols = [
+    let rows = crate::output::check_run_dir(dir)?.summary.trace_rows;
+    // one pass over the trace for every figure (fig. 13's columns too)
+    let cols: Vec<&str> = [
         "t_s",
         "seg_x_m",
         "seg_y_m",
@@ -27,8 +28,11 @@ pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
         "sensor_C_ty_nm",
         "sensor_C_tz_nm",
         "S_y",
-    ];
-    let c = read_columns(&dir.join("trace.csv"), &cols, 3000)?;
+    ]
+    .into_iter()
+    .chain(sensing::COLUMNS)
+    .collect();
+    let c = read_columns(&dir.join("trace.csv"), &cols, 3000, rows)?;
     let y0 = c["seg_y_m"].first().copied().unwrap_or(0.0);
     let x0 = c["seg_x_m"].first().copied().unwrap_or(0.0);
     let z0 = c["seg_z_m"].first().copied().unwrap_or(0.0);
@@ -105,7 +109,7 @@ pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
         "fig09_position".into(),
         "fig10_orientation".into(),
         "fig11_sensor".into(),
-        sensing::sensing_figure(dir)?,
+        sensing::sensing_figure(dir, &c)?,
     ])
 }
 
@@ -124,15 +128,17 @@ pub fn batch_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
         .iter()
         .map(|r| traces.join(format!("run{:04}", r.0)))
         .collect();
-    for r in &runs {
-        crate::output::check_run_dir(r)?;
-    }
+    let rows = runs
+        .iter()
+        .map(|r| Ok(crate::output::check_run_dir(r)?.summary.trace_rows))
+        .collect::<anyhow::Result<Vec<_>>>()?;
     let (mut fy, mut tx) = (Vec::new(), Vec::new());
-    for r in &runs {
+    for (r, n) in runs.iter().zip(rows) {
         let c = read_columns(
             &r.join("trace.csv"),
             &["t_s", "sensor_C_fy_n", "sensor_C_tx_nm"],
             1500,
+            n,
         )?;
         let name = r.file_name().unwrap().to_string_lossy().into_owned();
         fy.push(Series {
@@ -177,9 +183,9 @@ pub fn compare_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
             manifest.display()
         );
     }
-    for m in ["engine", "analytic"] {
-        crate::output::check_run_dir(&dir.join(m))?;
-    }
+    let [rows_e, rows_a] = ["engine", "analytic"]
+        .map(|m| crate::output::check_run_dir(&dir.join(m)).map(|r| r.summary.trace_rows));
+    let (rows_e, rows_a) = (rows_e?, rows_a?);
     let mut panels = Vec::new();
     let items = [
         ("sensor_C_fy_n", "sensor force along C.y", "N"),
@@ -197,6 +203,7 @@ pub fn compare_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
             "face_angle_rad",
         ],
         4000,
+        rows_e,
     )?;
     let a = read_columns(
         &dir.join("analytic/trace.csv"),
@@ -208,6 +215,7 @@ pub fn compare_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
             "face_angle_rad",
         ],
         4000,
+        rows_a,
     )?;
     for (col, title, unit) in items {
         panels.push(Panel {

@@ -135,16 +135,23 @@ pub fn drawing_failed(path: &Path, e: anyhow::Error) -> anyhow::Error {
 /// Columns of a trace by name, decimated to about `max_points` rows, streamed through the
 /// trace reader (which validates every row). Each bucket of rows gives two: every column's
 /// minimum then its maximum (`t_s`: the bucket's first and last time), so the peaks a figure
-/// shows are the trace's, placed within one bucket's width (10 ms for a 30 s run).
+/// shows are the trace's, placed within one bucket's width (10 ms for a 30 s run). `rows`:
+/// the trace's row count where a checked manifest gave it (else the file is counted first).
 pub fn read_columns(
     path: &Path,
     names: &[&str],
     max_points: usize,
+    rows: Option<usize>,
 ) -> anyhow::Result<HashMap<String, Vec<f64>>> {
-    let rows = crate::trace::count_rows(path)?;
+    let rows = match rows {
+        Some(n) => n,
+        None => crate::trace::count_rows(path)?,
+    };
     let mut r = crate::trace::reader::TraceReader::open(path)?;
+    let mut seen = std::collections::HashSet::new();
     let idx: Vec<(String, usize)> = names
         .iter()
+        .filter(|n| seen.insert(**n)) // a column asked for twice is read once
         .map(|n| {
             r.header
                 .iter()

@@ -1,27 +1,28 @@
 //! Fig. 13 (not in the paper): the wrench the controller uses beside the truth (issue 15):
 //! the contact wrench in C, the compensated reading, and the raw flange reading.
-use super::plot::{figure, read_columns, series, Panel};
+use super::plot::{figure, series, Panel};
+use std::collections::HashMap;
 use std::path::Path;
 
-/// `fig13_sensing` of one run directory (already checked by the caller).
-pub fn sensing_figure(dir: &Path) -> anyhow::Result<String> {
-    let cols = [
-        "t_s",
-        "true_C_fx_n",
-        "true_C_fy_n",
-        "true_C_tx_nm",
-        "sensor_C_fx_n",
-        "sensor_C_fy_n",
-        "sensor_C_tx_nm",
-        "sense_err_C_fx_n",
-        "sense_err_C_fy_n",
-        "sense_err_C_fz_n",
-        "sense_err_C_tx_nm",
-        "raw_S_fx_n",
-        "raw_S_fy_n",
-        "raw_S_fz_n",
-    ];
-    let c = read_columns(&dir.join("trace.csv"), &cols, 3000)?;
+/// The trace columns Fig. 13 draws (read with the run's other figures, in one pass).
+pub const COLUMNS: [&str; 13] = [
+    "true_C_fx_n",
+    "true_C_fy_n",
+    "true_C_tx_nm",
+    "sensor_C_fx_n",
+    "sensor_C_fy_n",
+    "sensor_C_tx_nm",
+    "sense_err_C_fx_n",
+    "sense_err_C_fy_n",
+    "sense_err_C_fz_n",
+    "sense_err_C_tx_nm",
+    "raw_S_fx_n",
+    "raw_S_fy_n",
+    "raw_S_fz_n",
+];
+
+/// `fig13_sensing` of one run directory from its columns `c` (with `t_s` and [`COLUMNS`]).
+pub fn sensing_figure(dir: &Path, c: &HashMap<String, Vec<f64>>) -> anyhow::Result<String> {
     let t = "time (s)";
     let panel = |title: &str, unit: &str, s| Panel {
         title: title.into(),
@@ -37,35 +38,35 @@ pub fn sensing_figure(dir: &Path) -> anyhow::Result<String> {
                 "force along C.y (thrust)",
                 "N",
                 vec![
-                    series(&c, "t_s", "true_C_fy_n", "true contact", 1.0, 0.0),
-                    series(&c, "t_s", "sensor_C_fy_n", "compensated reading", 1.0, 0.0),
+                    series(c, "t_s", "true_C_fy_n", "true contact", 1.0, 0.0),
+                    series(c, "t_s", "sensor_C_fy_n", "compensated reading", 1.0, 0.0),
                 ],
             ),
             panel(
                 "torque about C.x",
                 "N m",
                 vec![
-                    series(&c, "t_s", "true_C_tx_nm", "true contact", 1.0, 0.0),
-                    series(&c, "t_s", "sensor_C_tx_nm", "compensated reading", 1.0, 0.0),
+                    series(c, "t_s", "true_C_tx_nm", "true contact", 1.0, 0.0),
+                    series(c, "t_s", "sensor_C_tx_nm", "compensated reading", 1.0, 0.0),
                 ],
             ),
             panel(
                 "error of the compensated reading (reading − truth)",
                 "N, N m",
                 vec![
-                    series(&c, "t_s", "sense_err_C_fx_n", "f_x", 1.0, 0.0),
-                    series(&c, "t_s", "sense_err_C_fy_n", "f_y", 1.0, 0.0),
-                    series(&c, "t_s", "sense_err_C_fz_n", "f_z", 1.0, 0.0),
-                    series(&c, "t_s", "sense_err_C_tx_nm", "τ_x", 1.0, 0.0),
+                    series(c, "t_s", "sense_err_C_fx_n", "f_x", 1.0, 0.0),
+                    series(c, "t_s", "sense_err_C_fy_n", "f_y", 1.0, 0.0),
+                    series(c, "t_s", "sense_err_C_fz_n", "f_z", 1.0, 0.0),
+                    series(c, "t_s", "sense_err_C_tx_nm", "τ_x", 1.0, 0.0),
                 ],
             ),
             panel(
                 "raw reading in S (the flange carries the segment's weight)",
                 "N",
                 vec![
-                    series(&c, "t_s", "raw_S_fx_n", "f_x (S)", 1.0, 0.0),
-                    series(&c, "t_s", "raw_S_fy_n", "f_y (S)", 1.0, 0.0),
-                    series(&c, "t_s", "raw_S_fz_n", "f_z (S)", 1.0, 0.0),
+                    series(c, "t_s", "raw_S_fx_n", "f_x (S)", 1.0, 0.0),
+                    series(c, "t_s", "raw_S_fy_n", "f_y (S)", 1.0, 0.0),
+                    series(c, "t_s", "raw_S_fz_n", "f_z (S)", 1.0, 0.0),
                 ],
             ),
         ],

@@ -31,10 +31,9 @@ pub struct Flange {
     inertia_L: Matrix3<Real>,
     /// The payload COM's velocity and the angular velocity (W) after the previous step.
     prev: Option<(V3, V3)>,
-    /// After the last step: COM acceleration, angular acceleration, angular velocity (W).
-    pub accel: V3,
-    pub alpha: V3,
-    pub omega: V3,
+    /// Over the last step: COM acceleration and angular acceleration (W).
+    accel: V3,
+    alpha: V3,
 }
 
 impl Flange {
@@ -51,7 +50,6 @@ impl Flange {
             prev: None,
             accel: V3::zeros(),
             alpha: V3::zeros(),
-            omega: V3::zeros(),
         }
     }
 
@@ -77,7 +75,6 @@ impl Flange {
             self.alpha = (w - pw) / dt;
         }
         self.prev = Some((v, w));
-        self.omega = w;
     }
 
     /// The wrench transmitted to the sensor about `o` (W), given the contact wrench on the
@@ -87,6 +84,7 @@ impl Flange {
         let x = kinematics::frame_pose(&self.model, &self.data, self.frame);
         let c = x.pos + x.rot * self.com_L;
         let i_w = x.rot * self.inertia_L * x.rot.transpose();
+        let omega = self.prev.map_or(V3::zeros(), |(_, w)| w);
         let (f, t) = payload::transmitted_wrench(
             self.mass,
             &c,
@@ -94,7 +92,7 @@ impl Flange {
             &i_w,
             &self.accel,
             &self.alpha,
-            &self.omega,
+            &omega,
             g,
         );
         (contact.0 + f, contact.1 + t)

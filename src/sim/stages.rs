@@ -156,10 +156,14 @@ impl<'a> Loop<'a> {
             face_gap: fg,
             f_d: self.b.scenario.controller.f_d_n,
         });
+        let in_contact = tip_f > 1.0 || ring_f > 1.0;
+        if !in_contact && trace.is_none() {
+            return Ok(()); // sensing beside truth is for the contact statistics and the trace
+        }
         let q_est =
             UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(st.R_WT));
         let sensing = sensing_beside_truth(st, &truth, &x_wt, &q_est);
-        if tip_f > 1.0 || ring_f > 1.0 {
+        if in_contact {
             for (a, e) in self.stroke_err.iter_mut().enumerate() {
                 *e = self.meas.strokes[a] - truth.stroke(a);
             }
