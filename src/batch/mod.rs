@@ -71,6 +71,8 @@ pub const METRICS: &[&str] = &[
     "face_angle_max_after_flush_rad",
     "t_ring_lost_s",
     "speed_ratio_max",
+    "force_y_push_rms_error_n",
+    "force_y_hold_rms_error_n",
     "steps",
 ];
 
@@ -102,6 +104,8 @@ pub fn metric_values(s: &Summary) -> Vec<Real> {
         o(s.face_angle_max_after_flush_rad),
         o(s.t_ring_lost_s),
         s.speed_ratio_max,
+        o(s.force_y_push_rms_error_n),
+        o(s.force_y_hold_rms_error_n),
         s.steps as Real,
     ]
 }
@@ -184,7 +188,8 @@ pub fn run_jobs(
     Ok(rows)
 }
 
-/// The header of `runs.csv`: index, seed, parameter columns, metrics, stable, pass.
+/// The header of `runs.csv`: index, seed, parameter columns, metrics, stable, pass, and the
+/// names of the criteria the run failed (space-separated, empty for a pass).
 pub fn runs_header(param_keys: &[String]) -> String {
     let mut s = String::from("index,seed");
     for k in param_keys {
@@ -195,7 +200,7 @@ pub fn runs_header(param_keys: &[String]) -> String {
         s.push(',');
         s.push_str(m);
     }
-    s.push_str(",stable,pass");
+    s.push_str(",stable,pass,failed");
     s
 }
 
@@ -208,7 +213,9 @@ pub fn runs_row(r: &RunRow) -> String {
     for v in metric_values(&r.summary) {
         s.push_str(&format!(",{v}"));
     }
-    s.push_str(&format!(",{},{}", r.summary.stable, r.summary.pass));
+    s.push_str(&format!(",{},{},", r.summary.stable, r.summary.pass));
+    let failed: Vec<&str> = r.summary.criteria.iter().filter(|c| !c.pass).map(|c| c.name.as_str()).collect();
+    s.push_str(&failed.join(" "));
     s
 }
 
@@ -244,7 +251,7 @@ pub fn parse_runs_csv(text: &str) -> anyhow::Result<Vec<(usize, u64, Vec<Real>, 
         .iter()
         .map(|m| col(m))
         .collect::<anyhow::Result<Vec<_>>>()?;
-    let (cs, cp) = (col("stable")?, col("pass")?);
+    let (cs, cp, cf) = (col("stable")?, col("pass")?, col("failed")?);
     let mut seen = std::collections::HashSet::new();
     for (k, l) in lines.enumerate() {
         let n = k + 2;
@@ -276,6 +283,10 @@ pub fn parse_runs_csv(text: &str) -> anyhow::Result<Vec<(usize, u64, Vec<Real>, 
         let seed: u64 = f[1]
             .parse()
             .map_err(|_| anyhow::anyhow!("line {n}: seed '{}' is not a seed", f[1]))?;
+        let failed = failed_names(f[cf]).map_err(|e| anyhow::anyhow!("line {n}: {e}"))?;
+        if failed.is_empty() != flag(f[cp], "pass")? {
+            anyhow::bail!("line {n}: pass is {} but failed lists '{}'", f[cp], f[cf]);
+        }
         out.push((
             index,
             seed,
@@ -285,6 +296,36 @@ pub fn parse_runs_csv(text: &str) -> anyhow::Result<Vec<(usize, u64, Vec<Real>, 
         ));
     }
     Ok(out)
+}
+
+/// The criterion names of a `failed` cell, each one a run is judged by.
+fn failed_names(cell: &str) -> anyhow::Result<Vec<&str>> {
+    let names = crate::report::criteria::NAMES;
+    let list: Vec<&str> = cell.split(' ').filter(|s| !s.is_empty()).collect();
+    match list.iter().find(|n| !names.contains(n)) {
+        Some(bad) => anyhow::bail!("failed: '{bad}' is not a criterion ({})", names.join(", ")),
+        None => Ok(list),
+    }
+}
+
+/// How many runs failed each criterion (every criterion listed, in order), from the `failed`
+/// column of a `runs.csv` that [`parse_runs_csv`] accepted.
+pub fn criteria_counts(text: &str) -> serde_json::Value {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let Some(cf) = header.iter().position(|h| *h == "failed") else {
+        return serde_json::Value::Null;
+    };
+    let mut counts = serde_json::Map::new();
+    for name in crate::report::criteria::NAMES {
+        let n = text
+            .lines()
+            .skip(1)
+            .filter(|l| l.split(',').nth(cf).is_some_and(|c| c.split(' ').any(|x| x == *name)))
+            .count();
+        counts.insert(name.to_string(), serde_json::json!({ "failed": n }));
+    }
+    serde_json::Value::Object(counts)
 }
 
 /// `summary.json` of a batch: counts and min/median/max of each metric (over the runs that

@@ -199,6 +199,7 @@ pub fn write_batch(out: &Path, csv: &str, complete: bool) -> Result<serde_json::
     let records = parse_runs_csv(csv)
         .map_err(|e| Error::input(format!("{}: {e}", out.join("runs.csv").display())))?;
     let mut summary = batch_summary(&records);
+    summary["criteria"] = super::criteria_counts(csv);
     summary["complete"] = complete.into();
     write_atomic(&out.join("runs.csv"), csv)?;
     write_json(&out.join("summary.json"), &summary)?;

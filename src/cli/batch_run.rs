@@ -100,16 +100,38 @@ impl Done {
             )
             .into());
         }
-        let passed = self.summary["passed"].as_u64().unwrap_or(0) as usize;
-        if passed < self.present {
-            return Err(Error::RunFailed(format!(
-                "{} of {} runs failed (see {}/runs.csv)",
-                self.present - passed,
-                self.present,
-                out.display()
-            ))
-            .into());
-        }
-        Ok(())
+        status_of(&self.summary, out)
     }
+}
+
+/// A finished batch's exit status from its summary: failed (1) if a run did not pass, with
+/// how many runs failed each criterion.
+pub fn status_of(summary: &serde_json::Value, out: &Path) -> anyhow::Result<()> {
+    let present = summary["runs"].as_u64().unwrap_or(0);
+    let passed = summary["passed"].as_u64().unwrap_or(0);
+    if passed < present {
+        return Err(Error::RunFailed(format!(
+            "{} of {present} runs failed ({}; see {}/runs.csv, column failed)",
+            present - passed,
+            failing_counts(summary).join(", "),
+            out.display()
+        ))
+        .into());
+    }
+    Ok(())
+}
+
+/// `criterion N` for every criterion some run of the batch failed.
+pub fn failing_counts(summary: &serde_json::Value) -> Vec<String> {
+    summary["criteria"]
+        .as_object()
+        .map(|m| {
+            m.iter()
+                .filter_map(|(k, v)| {
+                    let n = v["failed"].as_u64()?;
+                    (n > 0).then(|| format!("{k} {n}"))
+                })
+                .collect()
+        })
+        .unwrap_or_default()
 }

@@ -169,19 +169,33 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         println!("{}", serde_json::to_string_pretty(&j)?);
     } else if !a.quiet {
         println!(
-            "{}: engine {} / analytic {}; ring contact {:?} vs {:?} s, C.y force RMS difference {:.2} N, ring impulse {:.1} vs {:.1} N s; wrote {}/compare.json",
+            "{}: engine {} / analytic {}; ring contact {} vs {}, C.y force RMS difference {:.2} N, ring impulse {:.1} vs {:.1} N s; wrote {}/compare.json",
             sc.name,
             if se.pass { "PASS" } else { "FAIL" },
             if sa.pass { "PASS" } else { "FAIL" },
-            se.t_ring_contact_s,
-            sa.t_ring_contact_s,
+            never(se.t_ring_contact_s),
+            never(sa.t_ring_contact_s),
             diff.force_y_rms_diff_n,
             diff.ring_impulse_engine_n_s,
             diff.ring_impulse_analytic_n_s,
             out.display()
         );
     }
+    // exit 1 when a mode failed, naming what failed in each
+    let failed: Vec<String> = [("engine", &se), ("analytic", &sa)]
+        .iter()
+        .filter(|(_, s)| !s.pass)
+        .map(|(m, s)| format!("{m}: {}", crate::report::criteria::failing(&s.criteria).join("; ")))
+        .collect();
+    if !failed.is_empty() {
+        return Err(Error::RunFailed(format!("compare: {}", failed.join(" | "))).into());
+    }
     Ok(())
+}
+
+/// `8.007 s`, or `never` for an event that did not happen.
+fn never(t: Option<f64>) -> String {
+    t.map_or_else(|| "never".into(), |t| format!("{t:.3} s"))
 }
 
 /// Writes the two traces side by side (`compare.csv`: time, then every engine column, then

@@ -149,11 +149,12 @@ pub fn run(a: MergeArgs) -> anyhow::Result<()> {
     let (store, _) = BatchDir::open(&a.out, &meta, first.header.clone(), false, a.force)?;
     let lines: Vec<(usize, String)> = shards.iter().flat_map(|s| s.rows.clone()).collect();
     let n = lines.len();
-    store.finish(lines, expected)?;
+    let summary = store.finish(lines, expected)?;
     println!(
         "merged {n} runs from {} shards into {}",
         shards.len(),
         a.out.display()
     );
-    Ok(())
+    // the exit status the unsharded batch would have had
+    super::batch_run::status_of(&summary, &a.out)
 }

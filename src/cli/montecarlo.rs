@@ -110,6 +110,9 @@ pub fn run(a: MonteCarloArgs) -> anyhow::Result<()> {
             summary["passed"],
             out.display()
         );
+        for f in super::batch_run::failing_counts(summary) {
+            println!("  failed: {f} runs");
+        }
     }
     done.status(&out)
 }

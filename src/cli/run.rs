@@ -103,14 +103,14 @@ pub fn verdict(s: &crate::report::Summary) -> anyhow::Result<()> {
         return Err(Error::RunFailed(format!("run diverged: {why}")).into());
     }
     if !s.pass {
-        return Err(
-            Error::RunFailed(format!("run failed its criteria ({})", criteria::TEXT)).into(),
-        );
+        let failing = criteria::failing(&s.criteria);
+        return Err(Error::RunFailed(format!("run failed: {}", failing.join("; "))).into());
     }
     Ok(())
 }
 
-fn opt(v: Option<f64>, unit: &str) -> String {
+/// `8.007 s`, or `-` for a missing value.
+pub fn opt(v: Option<f64>, unit: &str) -> String {
     v.map(|x| format!("{x:.3} {unit}"))
         .unwrap_or_else(|| "-".into())
 }
@@ -144,8 +144,17 @@ pub fn print_summary(s: &crate::report::Summary, out: &Path) {
         "  final face angle {:.5} rad, face gap {:.5} m, in-plane error {:.4} m",
         s.face_angle_final_rad, s.face_gap_final_m, s.inplane_error_final_m
     );
+    println!(
+        "  force tracking: RMS error in the push {}, in the hold {} (largest {})",
+        opt(s.force_y_push_rms_error_n, "N"),
+        opt(s.force_y_hold_rms_error_n, "N"),
+        opt(s.force_y_hold_max_error_n, "N")
+    );
     if let Some(r) = &s.stop_reason {
         println!("  stopped: {r}");
+    }
+    for f in criteria::failing(&s.criteria) {
+        println!("  failed: {f}");
     }
     println!(
         "  {} steps in {:.2} s; wrote {}/trace.csv and summary.json",

@@ -99,10 +99,11 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
             summary["passed"],
             out.display()
         );
+        for f in super::batch_run::failing_counts(summary) {
+            println!("  failed: {f} runs");
+        }
     }
-    // a sweep maps where the placement fails: failed points are its result, not an error
-    if done.present < done.expected {
-        return done.status(&out);
-    }
-    Ok(())
+    // exit 1 when a point failed, as every command: the runs are all written, and a script
+    // that maps failures accepts 1 (results/regenerate_all.sh)
+    done.status(&out)
 }

@@ -1,24 +1,11 @@
 //! Run metrics (docs/DESIGN.md §8), accumulated sample by sample (nothing buffered), the pass
 //! criteria, and the summary written to `summary.json`.
 
+pub mod criteria;
 pub mod sensing;
 
 use crate::Real;
 
-/// The paper's precision (§4), the pass criteria of every run.
-pub mod criteria {
-    use crate::Real;
-    /// Final face angle between the segment's leading face and the ring face (rad).
-    pub const FACE_ANGLE_MAX_RAD: Real = 0.005;
-    /// Final face gap: largest distance of the leading face's corners from the ring face (m).
-    pub const FACE_GAP_MAX_M: Real = 0.01;
-    /// Final in-plane offset of the leading face's centre from its slot (m), paper §4's
-    /// "position precision is 0.01 m".
-    pub const INPLANE_MAX_M: Real = 0.01;
-    /// The criteria in words, for messages.
-    pub const TEXT: &str =
-        "face angle < 0.005 rad, face gap < 0.01 m, in-plane offset < 0.01 m, ring held";
-}
 use serde::{Deserialize, Serialize};
 
 /// `summary.json`: docs/DESIGN.md §8 keys, units in the names, plus a few more.
@@ -104,6 +91,18 @@ pub struct Summary {
     /// What the controller used against the truth while in contact ([`sensing`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensing: Option<sensing::SensingSummary>,
+    /// Force tracking in the hold (from 1 s after flush): RMS and largest |true C.y force −
+    /// f_d| (N), the true force the erector transmits (not the sensor's reading).
+    #[serde(default)]
+    pub force_y_hold_rms_error_n: Option<Real>,
+    #[serde(default)]
+    pub force_y_hold_max_error_n: Option<Real>,
+    /// The same RMS in the push, from 1 s after the tips touch until ring contact.
+    #[serde(default)]
+    pub force_y_push_rms_error_n: Option<Real>,
+    /// Every pass criterion with its value, limit and verdict; `pass` is all of them.
+    #[serde(default)]
+    pub criteria: Vec<criteria::Criterion>,
 }
 
 /// Streaming accumulator of the §8 metrics.
@@ -143,6 +142,29 @@ pub struct Metrics {
     pub face_gap_max_after_flush: Option<Real>,
     pub t_ring_lost: Option<Real>,
     ring_gone_since: Option<Real>,
+    /// The hold's force tracking (true C.y force − f_d).
+    pub force_hold: ErrAcc,
+    pub force_push: ErrAcc,
+}
+
+/// Sum of squares and largest magnitude of an error.
+#[derive(Debug, Clone, Copy, Default)]
+pub struct ErrAcc {
+    pub n: usize,
+    pub sum_sq: Real,
+    pub max: Option<Real>,
+}
+
+impl ErrAcc {
+    fn push(&mut self, a: Real) {
+        self.n += 1;
+        self.sum_sq += a * a;
+        self.max = Some(self.max.map_or(a, |m| m.max(a)));
+    }
+    /// RMS, if any sample came.
+    pub fn rms(&self) -> Option<Real> {
+        (self.n > 0).then(|| (self.sum_sq / self.n as Real).sqrt())
+    }
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -287,6 +309,24 @@ impl Metrics {
         Some(self.last_excursion.map_or(0.0, |t| t - tc))
     }
 
+    /// Force tracking: one in-contact sample of the true C.y force the erector transmits,
+    /// counted in the push (from 1 s after the tips touch until ring contact, the window of
+    /// `force_y_mean_n`) and in the hold (from `HOLD_AFTER_FLUSH_S` after flush).
+    pub fn push_force_tracking(&mut self, t: Real, true_fy: Real, f_d: Real) {
+        let e = true_fy - f_d;
+        let a = if e.is_finite() { e.abs() } else { Real::INFINITY };
+        let pushing = self.t_cyl.is_some_and(|tc| t >= tc + 1.0) && self.t_ring.is_none();
+        let holding = self
+            .t_aligned
+            .is_some_and(|ta| t >= ta + criteria::HOLD_AFTER_FLUSH_S);
+        if pushing {
+            self.force_push.push(a);
+        }
+        if holding {
+            self.force_hold.push(a);
+        }
+    }
+
     pub fn force_y_mean(&self) -> Option<Real> {
         self.fy.mean()
     }
@@ -307,14 +347,6 @@ impl Metrics {
     }
 }
 
-/// Pass criteria of docs/DESIGN.md §8 (paper §4's precision: 0.005 rad, 0.01 m).
-pub fn passes(stable: bool, face_angle: Real, face_gap: Real, inplane: Real) -> bool {
-    stable
-        && face_angle < criteria::FACE_ANGLE_MAX_RAD
-        && face_gap < criteria::FACE_GAP_MAX_M
-        && inplane < criteria::INPLANE_MAX_M
-}
-
 /// What a run knows about itself when it ends (besides its metrics).
 pub struct RunInfo {
     pub scenario: String,
@@ -328,6 +360,8 @@ pub struct RunInfo {
     pub stop_reason: Option<String>,
     pub stable: bool,
     pub complete: bool,
+    /// The desired C.y force (N), for the force-tracking criterion.
+    pub f_d_n: Real,
 }
 
 /// The true final state the summary judges.
@@ -342,6 +376,20 @@ pub struct FinalState {
 impl Summary {
     /// The summary of a run from its info, its metrics and its final state.
     pub fn build(info: RunInfo, m: &Metrics, fin: &FinalState) -> Summary {
+        let criteria = criteria::judge(&criteria::Judged {
+            stable: info.stable,
+            stop_reason: info.stop_reason.clone(),
+            complete: info.complete,
+            face_angle_rad: fin.face_angle_rad,
+            face_gap_m: fin.face_gap_m,
+            inplane_m: fin.inplane.0.hypot(fin.inplane.1),
+            t_ring_lost_s: m.t_ring_lost,
+            t_aligned_s: m.t_aligned,
+            force_rms_error_n: m.force_hold.rms(),
+            force_push_rms_error_n: m.force_push.rms(),
+            t_cylinder_contact_s: m.t_cyl,
+            f_d_n: info.f_d_n,
+        });
         Summary {
             scenario: info.scenario,
             scenario_hash: info.scenario_hash,
@@ -357,13 +405,7 @@ impl Summary {
             face_gap_final_m: fin.face_gap_m,
             inplane_error_final_m: fin.inplane.0.hypot(fin.inplane.1),
             stable: info.stable,
-            pass: passes(
-                info.stable,
-                fin.face_angle_rad,
-                fin.face_gap_m,
-                fin.inplane.0.hypot(fin.inplane.1),
-            ) && info.complete
-                && m.t_ring_lost.is_none(),
+            pass: criteria.iter().all(|c| c.pass),
             steps: info.steps,
             wall_s: info.wall_s,
             stop_reason: info.stop_reason,
@@ -394,6 +436,10 @@ impl Summary {
             t_ring_lost_s: m.t_ring_lost,
             trace_rows: None,
             sensing: m.sensing.summary(),
+            force_y_hold_rms_error_n: m.force_hold.rms(),
+            force_y_hold_max_error_n: m.force_hold.max,
+            force_y_push_rms_error_n: m.force_push.rms(),
+            criteria,
         }
     }
 }

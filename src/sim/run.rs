@@ -137,6 +137,7 @@ impl<'a> Runner<'a> {
             stop_reason: stop,
             stable,
             complete: !self.interrupted,
+            f_d_n: sc.controller.f_d_n,
         };
         RunResult {
             summary: Summary::build(info, &self.lp.metrics, &self.lp.final_state()),

@@ -167,6 +167,8 @@ impl<'a> Loop<'a> {
             for (a, e) in self.stroke_err.iter_mut().enumerate() {
                 *e = self.meas.strokes[a] - truth.stroke(a);
             }
+            let f_d = self.b.scenario.controller.f_d_n;
+            self.metrics.push_force_tracking(t, sensing.true_C[1], f_d);
             self.metrics.sensing.push(&SenseSample {
                 wrench_err_C: &sensing.sense_err_C,
                 true_fy: sensing.true_C[1],
