@@ -280,7 +280,7 @@ pub fn check_run_dir(dir: &Path) -> Result<RunManifest> {
 }
 
 /// `path` relative to directory `base` (both made absolute first).
-fn relative_to(path: &Path, base: &Path) -> Option<PathBuf> {
+pub(crate) fn relative_to(path: &Path, base: &Path) -> Option<PathBuf> {
     let p = std::fs::canonicalize(path).ok()?;
     let b = std::fs::canonicalize(base).ok()?;
     let pc: Vec<_> = p.components().collect();

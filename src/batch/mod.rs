@@ -214,7 +214,13 @@ pub fn runs_row(r: &RunRow) -> String {
         s.push_str(&format!(",{v}"));
     }
     s.push_str(&format!(",{},{},", r.summary.stable, r.summary.pass));
-    let failed: Vec<&str> = r.summary.criteria.iter().filter(|c| !c.pass).map(|c| c.name.as_str()).collect();
+    let failed: Vec<&str> = r
+        .summary
+        .criteria
+        .iter()
+        .filter(|c| !c.pass)
+        .map(|c| c.name.as_str())
+        .collect();
     s.push_str(&failed.join(" "));
     s
 }
@@ -321,7 +327,11 @@ pub fn criteria_counts(text: &str) -> serde_json::Value {
         let n = text
             .lines()
             .skip(1)
-            .filter(|l| l.split(',').nth(cf).is_some_and(|c| c.split(' ').any(|x| x == *name)))
+            .filter(|l| {
+                l.split(',')
+                    .nth(cf)
+                    .is_some_and(|c| c.split(' ').any(|x| x == *name))
+            })
             .count();
         counts.insert(name.to_string(), serde_json::json!({ "failed": n }));
     }

@@ -18,6 +18,9 @@ pub struct BatchDir {
     pub path: PathBuf,
     header: String,
     journal: Mutex<std::fs::File>,
+    /// A shard's place in its batch (`shard`, `of`, the batch's `runs`), written into its
+    /// summary so that it does not read as the whole batch; None for a whole batch.
+    shard: Option<serde_json::Value>,
     _lock: DirLock,
 }
 
@@ -153,6 +156,12 @@ impl BatchDir {
                 path: out.into(),
                 header,
                 journal: Mutex::new(f),
+                shard: (meta["of"].as_u64().unwrap_or(1) > 1).then(|| {
+                    serde_json::json!({
+                        "index": meta["shard"], "of": meta["of"], "batch_runs": meta["runs"],
+                        "note": "one shard of the batch: merge every shard for the batch's result",
+                    })
+                }),
                 _lock: lock,
             },
             kept,
@@ -184,7 +193,7 @@ impl BatchDir {
             csv.push('\n');
         }
         let complete = lines.len() == expected;
-        let summary = write_batch(&self.path, &csv, complete)?;
+        let summary = write_batch(&self.path, &csv, complete, self.shard.clone())?;
         if complete {
             let p = self.path.join("runs.journal");
             std::fs::remove_file(&p).at(&p, "removing the journal")?;
@@ -195,12 +204,20 @@ impl BatchDir {
 
 /// Writes `runs.csv` and `summary.json` of the given rows (shard or whole batch);
 /// `complete`: every run of the batch (or shard) is in it.
-pub fn write_batch(out: &Path, csv: &str, complete: bool) -> Result<serde_json::Value> {
+pub fn write_batch(
+    out: &Path,
+    csv: &str,
+    complete: bool,
+    shard: Option<serde_json::Value>,
+) -> Result<serde_json::Value> {
     let records = parse_runs_csv(csv)
         .map_err(|e| Error::input(format!("{}: {e}", out.join("runs.csv").display())))?;
     let mut summary = batch_summary(&records);
     summary["criteria"] = super::criteria_counts(csv);
     summary["complete"] = complete.into();
+    if let Some(sh) = shard {
+        summary["shard"] = sh;
+    }
     write_atomic(&out.join("runs.csv"), csv)?;
     write_json(&out.join("summary.json"), &summary)?;
     Ok(summary)

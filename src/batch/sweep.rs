@@ -85,8 +85,21 @@ pub fn load_sweep(path: &Path) -> Result<SweepFile, SweepError> {
     };
     let text =
         std::fs::read_to_string(path).map_err(|x| e(format!("cannot read the file: {x}")))?;
-    let s: SweepFile = toml::from_str(&text)
-        .map_err(|x| e(x.message().split_whitespace().collect::<Vec<_>>().join(" ")))?;
+    if !text
+        .lines()
+        .any(|l| l.trim_start().starts_with("[[param]]"))
+    {
+        return Err(e(
+            "no [[param]]: this is not a sweep file (a scenario runs with `erector run FILE`; \
+             a sweep's format is in the README, section Sweeps)"
+                .into(),
+        ));
+    }
+    let s: SweepFile = toml::from_str(&text).map_err(|x| {
+        e(crate::scenario::suggest_unknown(
+            &x.message().split_whitespace().collect::<Vec<_>>().join(" "),
+        ))
+    })?;
     expand(&s).map_err(e)?;
     Ok(s)
 }
@@ -193,12 +206,22 @@ pub fn expand(s: &SweepFile) -> Result<Points, String> {
 }
 
 /// The jobs of a sweep (also used by `check`): point i, repetition k is run i·R + k.
-pub fn jobs(path: &Path) -> anyhow::Result<(SweepFile, Points, PathBuf, Vec<super::Job>)> {
-    let sw = load_sweep(path).map_err(|e| Error::Input(e.to_string()))?;
+/// `sets`: the command line's `--set`, after the file's own `set`.
+pub fn jobs(
+    path: &Path,
+    sets: &[String],
+) -> anyhow::Result<(SweepFile, Points, PathBuf, Vec<super::Job>)> {
+    let mut sw = load_sweep(path).map_err(|e| Error::Input(e.to_string()))?;
+    sw.set.extend(sets.iter().cloned());
     let pts = expand(&sw).map_err(|e| Error::Input(format!("{}: {e}", path.display())))?;
     let base_path = path.parent().unwrap_or(Path::new(".")).join(&sw.base);
-    let base = crate::scenario::load_scenario(&base_path, &sw.set)
-        .map_err(|e| Error::Input(e.to_string()))?;
+    let base = crate::scenario::load_scenario(&base_path, &sw.set).map_err(|e| {
+        Error::Input(format!(
+            "{} (base = {:?}, set and --set): {e}",
+            path.display(),
+            sw.base
+        ))
+    })?;
     let urdf = crate::sim::setup::resolve_urdf(&base, &base_path);
     let mut jobs = Vec::new();
     for (i, p) in pts.points.iter().enumerate() {
@@ -208,7 +231,7 @@ pub fn jobs(path: &Path) -> anyhow::Result<(SweepFile, Points, PathBuf, Vec<supe
             .zip(p)
             .map(|(k, v)| format!("{k}={v}"))
             .collect();
-        let sc = crate::scenario::apply_sets(&base, &sets, path)
+        let sc = crate::scenario::apply_sets_as(&base, &sets, path, "param")
             .map_err(|e| Error::Input(e.to_string()))?;
         for k in 0..sw.runs_per_point {
             let index = i * sw.runs_per_point + k;

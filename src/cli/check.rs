@@ -23,7 +23,7 @@ pub fn run(a: CheckArgs) -> anyhow::Result<()> {
         .lines()
         .any(|l| l.trim_start().starts_with("[[param]]"))
     {
-        let (sw, pts, urdf, jobs) = batch::sweep::jobs(path)?;
+        let (sw, pts, urdf, jobs) = batch::sweep::jobs(path, &a.sets)?;
         for j in &jobs {
             sim::build(&j.scenario, &urdf)
                 .map_err(|e| Error::Input(format!("{}: point {}: {e}", path.display(), j.index)))?;

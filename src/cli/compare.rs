@@ -185,7 +185,12 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
     let failed: Vec<String> = [("engine", &se), ("analytic", &sa)]
         .iter()
         .filter(|(_, s)| !s.pass)
-        .map(|(m, s)| format!("{m}: {}", crate::report::criteria::failing(&s.criteria).join("; ")))
+        .map(|(m, s)| {
+            format!(
+                "{m}: {}",
+                crate::report::criteria::failing(&s.criteria).join("; ")
+            )
+        })
         .collect();
     if !failed.is_empty() {
         return Err(Error::RunFailed(format!("compare: {}", failed.join(" | "))).into());

@@ -7,8 +7,13 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct SweepArgs {
-    /// The sweep file (TOML: base scenario, parameters).
+    /// The sweep file (TOML: base scenario, parameters; format in the README, Sweeps).
     pub sweep: PathBuf,
+    /// Override a base-scenario value for every point: --set sim.t_end_s=20 (repeatable;
+    /// applied after the file's own `set`, before the parameters).
+    #[arg(long = "set", value_name = "KEY=VALUE")]
+    pub sets: Vec<String>,
+    /// Worker threads (default: the machine's cores).
     #[arg(long)]
     pub jobs: Option<usize>,
     /// Run only shard I of K (runs with index % K == I).
@@ -35,7 +40,7 @@ pub struct SweepArgs {
 }
 
 pub fn run(a: SweepArgs) -> anyhow::Result<()> {
-    let (sw, pts, urdf, all) = batch::sweep::jobs(&a.sweep)?;
+    let (sw, pts, urdf, all) = batch::sweep::jobs(&a.sweep, &a.sets)?;
     // validate the geometry of every point before spending cores
     for j in &all {
         sim::build(&j.scenario, &urdf)

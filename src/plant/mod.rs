@@ -114,6 +114,12 @@ impl Plant {
         Truth { p: self }
     }
 
+    /// At the start: the leading face's depth in the ring and the acting tips' in the
+    /// segment (m), `(source, depth)` for each that overlaps (source 0 the ring, 1.. tips).
+    pub fn start_overlaps(&self) -> Vec<(usize, Real)> {
+        self.env.start_overlaps(&self.mb)
+    }
+
     pub fn engine_time(&self) -> Duration {
         self.engine_time
     }

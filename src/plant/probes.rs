@@ -104,6 +104,29 @@ impl Environment {
     }
 }
 
+impl Environment {
+    /// At the start: how deep the segment's leading face lies in the ring and each acting
+    /// tip in the segment (m), `(source index, depth)` for each positive depth (source 0 the
+    /// ring, 1.. the acting tips), whether or not the engine found the pair near.
+    pub(super) fn start_overlaps(&self, plant: &Multibody) -> Vec<(usize, Real)> {
+        let X_WT = self.segment_pose(plant);
+        let mut ring = 0.0_f64;
+        self.ring_probe(plant, &X_WT, 0.0, |_, d, _| ring = ring.max(d));
+        let mut out = Vec::new();
+        if ring > 0.0 {
+            out.push((0, ring));
+        }
+        for (s, &k) in self.acting.iter().enumerate() {
+            if let Some((d, _, _)) = self.tip_probe(plant, &X_WT, k, 0.0) {
+                if d > 0.0 {
+                    out.push((1 + s, d));
+                }
+            }
+        }
+        out
+    }
+}
+
 /// A convex piece as the intersection of its faces' half-spaces `n·p <= d` (and its
 /// bounding box), in the frame it was placed in.
 #[derive(Debug, Clone)]

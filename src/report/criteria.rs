@@ -125,13 +125,21 @@ pub fn judge(j: &Judged) -> Vec<Criterion> {
             "complete",
             j.complete,
             None,
-            if j.complete { "ran to t_end_s".into() } else { format!("interrupted: {why}") },
+            if j.complete {
+                "ran to t_end_s".into()
+            } else {
+                format!("interrupted: {why}")
+            },
         ),
         Criterion::yes(
             "stable",
             j.stable,
             None,
-            if j.stable { "no health check tripped".into() } else { format!("diverged: {why}") },
+            if j.stable {
+                "no health check tripped".into()
+            } else {
+                format!("diverged: {why}")
+            },
         ),
         Criterion::below(
             "face_angle_final_rad",
@@ -196,5 +204,8 @@ fn push_criterion(j: &Judged, limit: Real) -> Criterion {
 
 /// The failing criteria, one clause each (empty when the run passes).
 pub fn failing(list: &[Criterion]) -> Vec<String> {
-    list.iter().filter(|c| !c.pass).map(Criterion::describe).collect()
+    list.iter()
+        .filter(|c| !c.pass)
+        .map(Criterion::describe)
+        .collect()
 }

@@ -314,7 +314,11 @@ impl Metrics {
     /// `force_y_mean_n`) and in the hold (from `HOLD_AFTER_FLUSH_S` after flush).
     pub fn push_force_tracking(&mut self, t: Real, true_fy: Real, f_d: Real) {
         let e = true_fy - f_d;
-        let a = if e.is_finite() { e.abs() } else { Real::INFINITY };
+        let a = if e.is_finite() {
+            e.abs()
+        } else {
+            Real::INFINITY
+        };
         let pushing = self.t_cyl.is_some_and(|tc| t >= tc + 1.0) && self.t_ring.is_none();
         let holding = self
             .t_aligned

@@ -26,14 +26,15 @@ pub enum Law {
     Impedance,
 }
 
-/// The hybrid controller (paper §3); defaults are paper §3.7 and docs/DESIGN.md §7.
+/// The hybrid controller (paper §3); defaults are the controller `paper.toml` ships (paper
+/// §3.7's gains, with the three extensions of docs/DESIGN.md §7).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Controller {
     pub rate_hz: Real,
     /// Law of each C axis: translations x, y, z and rotations rx, ry, rz.
     pub laws: Laws,
-    /// The controlled point of the segment (default `cog`, the paper's).
+    /// The controlled point of the segment (default `leading_face`; the paper's is `cog`).
     pub control_point: ControlPoint,
     /// Desired contact force on the segment along C.y (N) (what the sensor should read).
     pub f_d_n: Real,
@@ -49,7 +50,8 @@ pub struct Controller {
     /// Bandwidth (Hz) of a task-space disturbance observer that learns the residual of the
     /// feedback linearization (eq. 9 on the mismatched model: measured segment acceleration
     /// minus the commanded one, low-passed) and subtracts it from the commanded
-    /// acceleration; 0 = off (the paper). Not in the paper: see results/montecarlo/README.md.
+    /// acceleration; 0 = off (the paper). Default 1 Hz, not in the paper: see
+    /// results/montecarlo/README.md.
     pub dob_hz: Real,
     /// F/T supervision: a reading that is lost (NaN), frozen (bit-identical and non-zero,
     /// which a live sensor never is) or saturated is replaced by the last good one and
@@ -165,9 +167,10 @@ pub struct ImpedanceGains {
 impl Default for ImpedanceGains {
     fn default() -> Self {
         ImpedanceGains {
+            // the shipped tangential impedance (paper.toml; the paper's is 500 N/m, 250 N s/m)
             m_li: 100.0,
-            d_li: 250.0,
-            p_li: 500.0,
+            d_li: 1000.0,
+            p_li: 5000.0,
             m_oi: 300.0,
             d_oi: 50000.0,
             p_oi: 100.0,
@@ -194,7 +197,8 @@ impl Default for Controller {
         Controller {
             rate_hz: 1000.0,
             laws: Laws::default(),
-            control_point: ControlPoint::Cog,
+            // the shipped controller (paper.toml); the paper's is `cog` and `dob_hz = 0`
+            control_point: ControlPoint::LeadingFace,
             f_d_n: 500.0,
             selection: Selection::default(),
             position: PositionGains::default(),
@@ -203,7 +207,7 @@ impl Default for Controller {
             cond_max: 100.0,
             damping_lambda: 0.05,
             position_ki: 0.0,
-            dob_hz: 0.0,
+            dob_hz: 1.0,
             ft_timeout_s: 0.05,
             ft_fallback_ramp_s: 0.5,
             contact_loss_s: 0.05,

@@ -72,7 +72,7 @@ pub fn suggest_unknown(msg: &str) -> String {
     }
 }
 
-fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> ScenarioError {
+pub(super) fn toml_error(text: &str, file: &Path, e: &toml::de::Error) -> ScenarioError {
     let msg = suggest_unknown(&e.message().split_whitespace().collect::<Vec<_>>().join(" "));
     match e.span() {
         Some(s) => {
@@ -139,7 +139,12 @@ pub fn load(
 pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioError> {
     let text = std::fs::read_to_string(path)
         .map_err(|e| err(path, format!("cannot read the file: {e}")))?;
-    let mut sc: Scenario = toml::from_str(&text).map_err(|e| toml_error(&text, path, &e))?;
+    let mut sc: Scenario = match super::inherit::merged_table(&text, path)? {
+        None => toml::from_str(&text).map_err(|e| toml_error(&text, path, &e))?,
+        Some(t) => toml::Value::Table(t)
+            .try_into()
+            .map_err(|e: toml::de::Error| err(path, format!("with its base: {}", e.message())))?,
+    };
     sc.resolve_derived();
     if !sets.is_empty() {
         sc = apply_sets(&sc, sets, path)?;
@@ -152,11 +157,22 @@ pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioE
 
 /// Applies overrides to a scenario.
 pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenario, ScenarioError> {
+    apply_sets_as(sc, sets, file, "--set")
+}
+
+/// As [`apply_sets`], the messages naming each override as `label key` (`--set`, or a sweep
+/// file's `param`).
+pub fn apply_sets_as(
+    sc: &Scenario,
+    sets: &[String],
+    file: &Path,
+    label: &str,
+) -> Result<Scenario, ScenarioError> {
     let mut table = full_table(sc).map_err(|e| err(file, e))?;
     for s in sets {
         let (key, value) = s
             .split_once('=')
-            .ok_or_else(|| err(file, format!("--set {s}: expected key.path=value")))?;
+            .ok_or_else(|| err(file, format!("{label} {s}: expected key.path=value")))?;
         let key = key.trim();
         let value = parse_value(value.trim());
         let parts: Vec<&str> = key.split('.').collect();
@@ -172,7 +188,7 @@ pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenari
                             .ok()
                             .map(|text| toml::from_str::<Scenario>(&text));
                         if let Some(Err(e)) = probe {
-                            return Err(err(file, format!("--set {s}: {}", e.message())));
+                            return Err(err(file, format!("{label} {s}: {}", e.message())));
                         }
                         break;
                     }
@@ -200,7 +216,7 @@ pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenari
                             .unwrap_or_default();
                         return Err(err(
                             file,
-                            format!("--set {key}: no such key in the scenario{hint}"),
+                            format!("{label} {key}: no such key in the scenario{hint}"),
                         ));
                     }
                 }
@@ -210,7 +226,7 @@ pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenari
                     _ => {
                         return Err(err(
                             file,
-                            format!("--set {key}: no such key in the scenario"),
+                            format!("{label} {key}: no such key in the scenario"),
                         ))
                     }
                 };
@@ -219,7 +235,7 @@ pub fn apply_sets(sc: &Scenario, sets: &[String], file: &Path) -> Result<Scenari
     }
     let text = toml::to_string(&table).map_err(|e| err(file, e.to_string()))?;
     let mut out: Scenario =
-        toml::from_str(&text).map_err(|e| err(file, format!("--set: {}", e.message())))?;
+        toml::from_str(&text).map_err(|e| err(file, format!("{label}: {}", e.message())))?;
     out.resolve_derived();
     validate(&out, file)?;
     out.file = file.into();

@@ -6,6 +6,7 @@
 mod controller;
 mod environment;
 mod faults;
+mod inherit;
 mod load;
 mod sensing;
 mod validate;
@@ -14,7 +15,8 @@ pub use controller::*;
 pub use environment::*;
 pub use faults::*;
 pub use load::{
-    apply_sets, fnv64, load, load_scenario, parse_scenario, scenario_hash, ScenarioError,
+    apply_sets, apply_sets_as, fnv64, load, load_scenario, parse_scenario, scenario_hash,
+    suggest_unknown, ScenarioError,
 };
 pub use sensing::*;
 pub use validate::validate;
@@ -26,7 +28,8 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Scenario {
-    /// Name of the case (default output directory `results/<name>/`).
+    /// Name of the case (default output directory `runs/<name>/`). A scenario may start
+    /// from another: `base = "paper.toml"` (a file key, read by the loader, see `inherit`).
     pub name: String,
     #[serde(default)]
     pub description: String,
@@ -70,7 +73,7 @@ pub struct Scenario {
     pub file: std::path::PathBuf,
 }
 
-fn default_urdf() -> String {
+pub(crate) fn default_urdf() -> String {
     "../models/erector.urdf".into()
 }
 fn one() -> u64 {
@@ -125,13 +128,13 @@ pub struct Sim {
     /// segment's weight; the paper run's largest is the tips' 4.4 kN impact.
     pub max_contact_force_n: Real,
     /// Rapier's contact recycling (reuse a pair's manifold, its normal frozen, while the pair
-    /// moved less than `contact_recycle_distance_m` relative). Off by default; at rapier's
-    /// 5 cm a slowly turning segment kept the tips' contact normals of the moment they
-    /// touched. `paper.toml` turns it on at 2 mm, where it agrees with no recycling at a
-    /// quarter of the cost (results/convergence/).
+    /// moved less than `contact_recycle_distance_m` relative). On by default at 2 mm, where
+    /// it agrees with no recycling at a quarter of the cost (results/convergence/); at
+    /// rapier's 5 cm a slowly turning segment kept the tips' contact normals of the moment
+    /// they touched.
     pub contact_recycling: bool,
     /// The relative motion (m, translation plus rotation arc) below which a recycled pair
-    /// keeps its manifold (default rapier's 0.05).
+    /// keeps its manifold (default 0.002; rapier's is 0.05).
     pub contact_recycle_distance_m: Real,
     /// Parry's spatial coherence: keep a manifold (its normal frozen in the shapes' frames)
     /// while the pair turned less than 1° and its points moved less than 1 mm. On by
@@ -149,7 +152,8 @@ impl Default for Sim {
         Sim {
             dt_s: 0.001,
             t_end_s: 14.0,
-            solver_iterations: 4,
+            // the converged engine setting paper.toml ships (results/convergence/)
+            solver_iterations: 1,
             contact_natural_frequency_hz: 60.0,
             contact_damping_ratio: 10.0,
             dynamic_contact_natural_frequency_hz: 300.0,
@@ -158,8 +162,8 @@ impl Default for Sim {
             speed_limit_factor: 2.0,
             max_joint_speed: 5.0,
             max_contact_force_n: 2.0e5,
-            contact_recycling: false,
-            contact_recycle_distance_m: 0.05,
+            contact_recycling: true,
+            contact_recycle_distance_m: 0.002,
             contact_clustering: true,
             contact_coherence: true,
         }
@@ -246,7 +250,7 @@ impl Default for Segment {
             phi_deg: 44.0,
             w_m: 1.0,
             thickness_m: None,
-            pieces: 24,
+            pieces: 8,
             collider: SegmentCollider::Trimesh,
             mass_kg: 1200.0,
         }

@@ -36,6 +36,16 @@ pub enum SetupError {
     },
     #[error("{file}: robot.place_at_slot: the erector cannot hold the segment in its slot: {why}")]
     Unreachable { file: PathBuf, why: String },
+    #[error("{file}: the scene cannot start: {why}")]
+    Overlap { file: PathBuf, why: String },
+    #[error("{file}: robot.q_start: joint {joint} starts at {q:.4}, outside its limits [{lower}, {upper}]")]
+    StartOutside {
+        file: PathBuf,
+        joint: String,
+        q: crate::Real,
+        lower: crate::Real,
+        upper: crate::Real,
+    },
     #[error("{file}: robot.sensor_link (sensor.model = \"flange\"): {why}")]
     NotRigid { file: PathBuf, why: String },
 }
@@ -122,7 +132,9 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
         let frame = nominal.frame_id(&sc.robot.segment_link)?;
         q = place_at_slot(&nominal, sc, frame, &q, &locked)?;
     }
+    check_start_limits(sc, &nominal, &q, &locked)?;
     let mut plant = Plant::build(&nominal, sc, &[(0, sc.robot.q0_rad)], &q, seg_link);
+    check_start_overlaps(sc, &plant)?;
     if sc.sensor.model == crate::scenario::SensorModel::Flange {
         let payload =
             nominal
@@ -148,6 +160,67 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
         sensor_frame,
         locked,
     })
+}
+
+/// Start overlaps deeper than this are a scene that cannot start (m): 10 times rapier's
+/// allowed penetration default, 0.5 mm, so that a segment resting on its contact passes.
+const START_OVERLAP_MAX_M: crate::Real = 0.005;
+
+/// The start must not put the segment into the ring or a tip into the segment: the engine
+/// would push them apart in the first step and the run die of a joint speed.
+fn check_start_overlaps(sc: &Scenario, plant: &Plant) -> Result<(), SetupError> {
+    let deep: Vec<String> = plant
+        .start_overlaps()
+        .into_iter()
+        .filter(|(_, d)| *d > START_OVERLAP_MAX_M)
+        .map(|(s, d)| match s {
+            0 => format!(
+                "the segment's leading face starts {:.0} mm inside the ring (ring.face_y_m = {}, \
+                 ring.rot_x_rad = {}, ring.rot_z_rad = {})",
+                d * 1e3,
+                sc.ring.face_y_m,
+                sc.ring.rot_x_rad,
+                sc.ring.rot_z_rad
+            ),
+            k => format!(
+                "acting tip {} starts {:.0} mm inside the segment (cylinders.start_gap_m = {})",
+                k - 1,
+                d * 1e3,
+                sc.cylinders.start_gap_m
+            ),
+        })
+        .collect();
+    if deep.is_empty() {
+        return Ok(());
+    }
+    Err(SetupError::Overlap {
+        file: sc.file.clone(),
+        why: deep.join("; "),
+    })
+}
+
+/// The free joints' start values within their URDF limits.
+fn check_start_limits(
+    sc: &Scenario,
+    m: &RobotModel,
+    q: &[crate::Real],
+    locked: &[usize],
+) -> Result<(), SetupError> {
+    for (k, jt) in m.joints.iter().enumerate() {
+        if locked.contains(&k) || jt.lower > jt.upper {
+            continue;
+        }
+        if q[k] < jt.lower - 1e-9 || q[k] > jt.upper + 1e-9 {
+            return Err(SetupError::StartOutside {
+                file: sc.file.clone(),
+                joint: jt.name.clone(),
+                q: q[k],
+                lower: jt.lower,
+                upper: jt.upper,
+            });
+        }
+    }
+    Ok(())
 }
 
 /// `robot.place_at_slot`: Newton on the free joints (from `q`) until the segment frame T has
