@@ -1,25 +1,38 @@
 //! The paper's figures from output directories: Fig. 9-11 of a run, Fig. 12 of a Monte
 //! Carlo with traces, the compare overlays, a sweep's pass/fail map; Fig. 13 of a run: the
 //! sensed wrench against the truth.
+mod decimate;
+mod passmap;
 pub mod plot;
 mod sensing;
+pub mod slot;
 
-use plot::{draw_map, drawing_failed, figure, read_columns, series, Panel, Series};
-use plotters::prelude::*;
+pub use passmap::sweep_figures;
+use plot::{figure, read_columns, read_derived, series, Derived, Panel, Series};
 use std::path::Path;
 
-/// Fig. 9-11 and 13 of one run directory (with trace.csv).
+type V3 = nalgebra::Vector3<crate::Real>;
+type Columns = std::collections::HashMap<String, Vec<f64>>;
+
+/// Fig. 9-11 and 13 of one run directory (with trace.csv and scenario.toml).
 pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
     let rows = crate::output::check_run_dir(dir)?.summary.trace_rows;
-    // one pass over the trace for every figure (fig. 13's columns too)
+    let (slot, where_) = if dir.join("scenario.toml").is_file() {
+        let s = slot::slot_of_run(dir)?;
+        let name = slot::slot_name(s.angle_deg());
+        (s, name)
+    } else {
+        let s = slot::slot_of_trace(&dir.join("trace.csv"))?;
+        let name = format!(
+            "{} (C through the segment: no scenario copy)",
+            slot::slot_name(s.angle_deg())
+        );
+        (s, name)
+    };
+    // one pass over the trace for every figure (fig. 13's columns too); the pose projected
+    // on C row by row (the trace's seg_* are in W)
     let cols: Vec<&str> = [
         "t_s",
-        "seg_x_m",
-        "seg_y_m",
-        "seg_z_m",
-        "seg_rotx_rad",
-        "seg_roty_rad",
-        "seg_rotz_rad",
         "face_angle_rad",
         "sensor_C_fx_n",
         "sensor_C_fy_n",
@@ -32,36 +45,69 @@ pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
     .into_iter()
     .chain(sensing::COLUMNS)
     .collect();
-    let c = read_columns(&dir.join("trace.csv"), &cols, 3000, rows)?;
-    let y0 = c["seg_y_m"].first().copied().unwrap_or(0.0);
-    let x0 = c["seg_x_m"].first().copied().unwrap_or(0.0);
-    let z0 = c["seg_z_m"].first().copied().unwrap_or(0.0);
-    let t = "time (s)";
+    let (R, p0) = (slot.R_WC, slot.p_WT0);
+    let pos = ["seg_x_m", "seg_y_m", "seg_z_m"];
+    let rot = ["seg_rotx_rad", "seg_roty_rad", "seg_rotz_rad"];
+    let d = [0, 1, 2].map(|k| move |v: &[f64]| R.column(k).dot(&(V3::new(v[0], v[1], v[2]) - p0)));
+    let r = [0, 1, 2].map(|k| move |v: &[f64]| R.column(k).dot(&V3::new(v[0], v[1], v[2])));
+    let (dn, rn) = (["d_Cx", "d_Cy", "d_Cz"], ["rot_Cx", "rot_Cy", "rot_Cz"]);
+    let derived: Vec<Derived> = (0..3)
+        .map(|k| Derived::new(dn[k], &pos, &d[k]))
+        .chain((0..3).map(|k| Derived::new(rn[k], &rot, &r[k])))
+        .collect();
+    let c = read_derived(&dir.join("trace.csv"), &cols, &derived, 3000, rows)?;
+    pose_figures(dir, &c, &where_)?;
+    sensor_figure(dir, &c, &where_)?;
+    Ok(vec![
+        "fig09_position".into(),
+        "fig10_orientation".into(),
+        "fig11_sensor".into(),
+        sensing::sensing_figure(dir, &c)?,
+    ])
+}
+
+/// A panel over time.
+fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
+    Panel {
+        title: title.into(),
+        x_label: "time (s)".into(),
+        y_label: y_label.into(),
+        series,
+    }
+}
+
+/// Fig. 9 and 10: the segment's position and rotation in C (columns `d_C*`, `rot_C*`).
+fn pose_figures(dir: &Path, c: &Columns, where_: &str) -> anyhow::Result<()> {
     figure(
         &dir.join("fig09_position"),
-        "Fig. 9: position of the segment (truth, from its start)",
-        &[Panel {
-            title: "segment COG displacement".into(),
-            x_label: t.into(),
-            y_label: "m".into(),
-            series: vec![
-                series(&c, "t_s", "seg_x_m", "x (W)", 1.0, -x0),
-                series(&c, "t_s", "seg_y_m", "y (W, thrust)", 1.0, -y0),
-                series(&c, "t_s", "seg_z_m", "z (W, up)", 1.0, -z0),
+        &format!("Fig. 9: position of the segment in C, {where_} (truth, from its start)"),
+        &[panel(
+            "segment COG displacement along the slot's axes",
+            "displacement (m)",
+            vec![
+                series(c, "t_s", "d_Cx", "along C.x (radial)", 1.0, 0.0),
+                series(c, "t_s", "d_Cy", "along C.y (thrust)", 1.0, 0.0),
+                series(c, "t_s", "d_Cz", "along C.z (tangential)", 1.0, 0.0),
             ],
-        }],
+        )],
     )?;
     figure(
         &dir.join("fig10_orientation"),
-        "Fig. 10: orientation of the segment (rotation from its start, W axes)",
-        &[Panel {
-            title: "rotation vector and face angle to the ring".into(),
-            x_label: t.into(),
-            y_label: "rad".into(),
-            series: vec![
-                series(&c, "t_s", "seg_rotx_rad", "about W.x (pitch)", 1.0, 0.0),
-                series(&c, "t_s", "seg_roty_rad", "about W.y (roll)", 1.0, 0.0),
-                series(&c, "t_s", "seg_rotz_rad", "about W.z = C.x (yaw)", 1.0, 0.0),
+        &format!("Fig. 10: orientation of the segment in C, {where_} (rotation from its start)"),
+        &[panel(
+            "rotation vector in C and face angle to the ring",
+            "rotation, face angle (rad)",
+            vec![
+                series(
+                    &c,
+                    "t_s",
+                    "rot_Cx",
+                    "about C.x (radial: the turn flush)",
+                    1.0,
+                    0.0,
+                ),
+                series(c, "t_s", "rot_Cy", "about C.y (thrust axis)", 1.0, 0.0),
+                series(c, "t_s", "rot_Cz", "about C.z (tangential)", 1.0, 0.0),
                 series(
                     &c,
                     "t_s",
@@ -71,46 +117,44 @@ pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
                     0.0,
                 ),
             ],
-        }],
+        )],
     )?;
+    Ok(())
+}
+
+/// Fig. 11: the sensed wrench in C and the selection S_y.
+fn sensor_figure(dir: &Path, c: &Columns, where_: &str) -> anyhow::Result<()> {
+    let sensor = |k: &str, name: &str| series(c, "t_s", &format!("sensor_C_{k}"), name, 1.0, 0.0);
     figure(
         &dir.join("fig11_sensor"),
-        "Fig. 11: F/T sensor in the constraint frame C (one run)",
+        &format!("Fig. 11: F/T sensor in the constraint frame C, {where_} (one run)"),
         &[
-            Panel {
-                title: "force".into(),
-                x_label: t.into(),
-                y_label: "N".into(),
-                series: vec![
-                    series(&c, "t_s", "sensor_C_fx_n", "f_x (radial)", 1.0, 0.0),
-                    series(&c, "t_s", "sensor_C_fy_n", "f_y (thrust)", 1.0, 0.0),
-                    series(&c, "t_s", "sensor_C_fz_n", "f_z (tangential)", 1.0, 0.0),
+            panel(
+                "force",
+                "force in C (N)",
+                vec![
+                    sensor("fx_n", "f_x along C.x (radial)"),
+                    sensor("fy_n", "f_y along C.y (thrust)"),
+                    sensor("fz_n", "f_z along C.z (tangential)"),
                 ],
-            },
-            Panel {
-                title: "torque about the control point (T, or the leading face centre)".into(),
-                x_label: t.into(),
-                y_label: "N m".into(),
-                series: vec![
-                    series(&c, "t_s", "sensor_C_tx_nm", "τ_x (about C.x)", 1.0, 0.0),
-                    series(&c, "t_s", "sensor_C_ty_nm", "τ_y", 1.0, 0.0),
-                    series(&c, "t_s", "sensor_C_tz_nm", "τ_z", 1.0, 0.0),
+            ),
+            panel(
+                "torque about the control point (T, or the leading face centre)",
+                "torque in C (N m)",
+                vec![
+                    sensor("tx_nm", "τ_x about C.x (radial)"),
+                    sensor("ty_nm", "τ_y about C.y (thrust)"),
+                    sensor("tz_nm", "τ_z about C.z (tangential)"),
                 ],
-            },
-            Panel {
-                title: "selection S_y, eq. (16)-(18)".into(),
-                x_label: t.into(),
-                y_label: "-".into(),
-                series: vec![series(&c, "t_s", "S_y", "S_y", 1.0, 0.0)],
-            },
+            ),
+            panel(
+                "selection S_y, eq. (16)-(18)",
+                "S_y (share of the force law, 0-1)",
+                vec![series(c, "t_s", "S_y", "S_y", 1.0, 0.0)],
+            ),
         ],
     )?;
-    Ok(vec![
-        "fig09_position".into(),
-        "fig10_orientation".into(),
-        "fig11_sensor".into(),
-        sensing::sensing_figure(dir, &c)?,
-    ])
+    Ok(())
 }
 
 /// Fig. 12: sensor f_y and τ_x of every Monte Carlo run with a trace (DIR/runs/run*/).
@@ -160,13 +204,13 @@ pub fn batch_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
             Panel {
                 title: "force along C.y".into(),
                 x_label: "time (s)".into(),
-                y_label: "N".into(),
+                y_label: "C.y force (N)".into(),
                 series: fy,
             },
             Panel {
                 title: "torque about C.x".into(),
                 x_label: "time (s)".into(),
-                y_label: "N m".into(),
+                y_label: "torque about C.x (N m)".into(),
                 series: tx,
             },
         ],
@@ -188,10 +232,22 @@ pub fn compare_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
     let (rows_e, rows_a) = (rows_e?, rows_a?);
     let mut panels = Vec::new();
     let items = [
-        ("sensor_C_fy_n", "sensor force along C.y", "N"),
-        ("sensor_C_tx_nm", "sensor torque about C.x", "N m"),
-        ("ring_fy_n", "ring force on the segment (W.y)", "N"),
-        ("face_angle_rad", "face angle to the ring", "rad"),
+        ("sensor_C_fy_n", "sensor force along C.y", "C.y force (N)"),
+        (
+            "sensor_C_tx_nm",
+            "sensor torque about C.x",
+            "torque about C.x (N m)",
+        ),
+        (
+            "ring_fy_n",
+            "ring force on the segment (W.y)",
+            "W.y force (N)",
+        ),
+        (
+            "face_angle_rad",
+            "face angle to the ring",
+            "face angle (rad)",
+        ),
     ];
     let e = read_columns(
         &dir.join("engine/trace.csv"),
@@ -271,7 +327,7 @@ pub fn plot_dir(dir: &Path) -> anyhow::Result<Vec<String>> {
 }
 
 /// A batch's `batch.json`.
-fn batch_meta(dir: &Path) -> anyhow::Result<serde_json::Value> {
+pub(crate) fn batch_meta(dir: &Path) -> anyhow::Result<serde_json::Value> {
     let p = dir.join("batch.json");
     let text = std::fs::read_to_string(&p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
     serde_json::from_str(&text)
@@ -279,7 +335,9 @@ fn batch_meta(dir: &Path) -> anyhow::Result<serde_json::Value> {
 }
 
 /// The rows of a finished batch's `runs.csv` (strict), its summary saying it is complete.
-fn finished_batch(dir: &Path) -> anyhow::Result<Vec<(usize, u64, Vec<f64>, bool, bool)>> {
+pub(crate) fn finished_batch(
+    dir: &Path,
+) -> anyhow::Result<Vec<(usize, u64, Vec<f64>, bool, bool)>> {
     let sp = dir.join("summary.json");
     let s: serde_json::Value = std::fs::read_to_string(&sp)
         .ok()
@@ -310,72 +368,4 @@ fn finished_batch(dir: &Path) -> anyhow::Result<Vec<(usize, u64, Vec<f64>, bool,
         );
     }
     Ok(records)
-}
-
-/// A sweep's pass/fail map over its first two parameters (pass fraction per point when
-/// there are several runs per point).
-pub fn sweep_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
-    let meta = batch_meta(dir)?;
-    let keys: Vec<String> = meta["params"]
-        .as_array()
-        .map(|a| {
-            a.iter()
-                .filter_map(|v| v.as_str().map(String::from))
-                .collect()
-        })
-        .unwrap_or_default();
-    if keys.len() < 2 {
-        anyhow::bail!(
-            "{}: a pass/fail map needs a sweep over two parameters",
-            dir.display()
-        );
-    }
-    finished_batch(dir)?;
-    let p = dir.join("runs.csv");
-    let text = std::fs::read_to_string(&p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
-    let mut lines = text.lines();
-    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
-    let col = |n: &str| {
-        header
-            .iter()
-            .position(|h| *h == n)
-            .ok_or_else(|| anyhow::anyhow!("{}: line 1: no column {n}", p.display()))
-    };
-    let (ia, ib, ip) = (col(&keys[0])?, col(&keys[1])?, col("pass")?);
-    let mut cells: Vec<((f64, f64), (usize, usize))> = Vec::new();
-    for (k, l) in lines.enumerate() {
-        let f: Vec<&str> = l.split(',').collect();
-        let num = |s: &str| {
-            s.parse::<f64>().map_err(|_| {
-                anyhow::anyhow!("{}: line {}: '{s}' is not a number", p.display(), k + 2)
-            })
-        };
-        let (a, b) = (num(f[ia])?, num(f[ib])?);
-        let pass = f[ip] == "true";
-        match cells.iter_mut().find(|c| c.0 == (a, b)) {
-            Some(c) => {
-                c.1 .0 += pass as usize;
-                c.1 .1 += 1;
-            }
-            None => cells.push(((a, b), (pass as usize, 1))),
-        }
-    }
-    let stem = dir.join("fig_passfail");
-    let title = format!("pass/fail over {} and {}", keys[0], keys[1]);
-    let (svg, png) = (stem.with_extension("svg"), stem.with_extension("png"));
-    draw_map(
-        SVGBackend::new(&svg, (900, 700)).into_drawing_area(),
-        &title,
-        &keys,
-        &cells,
-    )
-    .map_err(|e| drawing_failed(&svg, e))?;
-    draw_map(
-        BitMapBackend::new(&png, (900, 700)).into_drawing_area(),
-        &title,
-        &keys,
-        &cells,
-    )
-    .map_err(|e| drawing_failed(&png, e))?;
-    Ok(vec!["fig_passfail".into()])
 }

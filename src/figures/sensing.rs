@@ -36,7 +36,7 @@ pub fn sensing_figure(dir: &Path, c: &HashMap<String, Vec<f64>>) -> anyhow::Resu
         &[
             panel(
                 "force along C.y (thrust)",
-                "N",
+                "C.y force (N)",
                 vec![
                     series(c, "t_s", "true_C_fy_n", "true contact", 1.0, 0.0),
                     series(c, "t_s", "sensor_C_fy_n", "compensated reading", 1.0, 0.0),
@@ -44,7 +44,7 @@ pub fn sensing_figure(dir: &Path, c: &HashMap<String, Vec<f64>>) -> anyhow::Resu
             ),
             panel(
                 "torque about C.x",
-                "N m",
+                "torque about C.x (N m)",
                 vec![
                     series(c, "t_s", "true_C_tx_nm", "true contact", 1.0, 0.0),
                     series(c, "t_s", "sensor_C_tx_nm", "compensated reading", 1.0, 0.0),
@@ -52,7 +52,7 @@ pub fn sensing_figure(dir: &Path, c: &HashMap<String, Vec<f64>>) -> anyhow::Resu
             ),
             panel(
                 "error of the compensated reading (reading − truth)",
-                "N, N m",
+                "reading − truth (N; τ_x in N m)",
                 vec![
                     series(c, "t_s", "sense_err_C_fx_n", "f_x", 1.0, 0.0),
                     series(c, "t_s", "sense_err_C_fy_n", "f_y", 1.0, 0.0),
@@ -62,7 +62,7 @@ pub fn sensing_figure(dir: &Path, c: &HashMap<String, Vec<f64>>) -> anyhow::Resu
             ),
             panel(
                 "raw reading in S (the flange carries the segment's weight)",
-                "N",
+                "force in S (N)",
                 vec![
                     series(c, "t_s", "raw_S_fx_n", "f_x (S)", 1.0, 0.0),
                     series(c, "t_s", "raw_S_fy_n", "f_y (S)", 1.0, 0.0),
