@@ -1,6 +1,5 @@
-//! The stills' 2D drawing: an orthographic camera, painter's-algorithm faces of the scene,
+//! The stills' 2D drawing: an orthographic camera, painter's-algorithm painting of faces,
 //! clipping to the drawing area, lines, arrows and labels (plotters primitives).
-use super::{Mesh, Replay, Snapshot};
 use crate::Real;
 use nalgebra::{Matrix3, Vector3};
 use plotters::coord::Shift;
@@ -23,10 +22,15 @@ pub(super) struct Camera {
 }
 
 impl Camera {
-    /// Looking along `forward` (W) with W.z up on screen (or W.y when looking along ±z).
-    pub(super) fn looking(forward: V3, center: V3, px_per_m: Real, size: (i32, i32)) -> Camera {
+    /// Looking along `forward` (W) with `up_hint` (W) as near screen-up as it can be.
+    pub(super) fn looking(
+        forward: V3,
+        up_hint: V3,
+        center: V3,
+        px_per_m: Real,
+        size: (i32, i32),
+    ) -> Camera {
         let f = forward.normalize();
-        let up_hint = if f.z.abs() > 0.99 { V3::y() } else { V3::z() };
         let right = f.cross(&up_hint).normalize();
         let up = right.cross(&f);
         Camera {
@@ -65,57 +69,6 @@ pub(super) fn err<E: std::fmt::Display>(e: E) -> anyhow::Error {
 pub(super) struct Face {
     pub(super) pts: Vec<V3>,
     pub(super) color: RGBColor,
-}
-
-/// The scene's faces at a snapshot.
-pub(super) fn scene_faces(r: &Replay, s: &Snapshot) -> Vec<Face> {
-    let mut faces = Vec::new();
-    let mut add = |m: &Mesh, color: RGBColor| {
-        for f in &m.faces {
-            faces.push(Face {
-                pts: f.iter().map(|&i| m.vertices[i]).collect(),
-                color,
-            });
-        }
-    };
-    for ring in r.ring_meshes() {
-        add(&ring, RGBColor(150, 160, 175));
-    }
-    for ls in &r.scene.link_shapes {
-        add(
-            &ls.mesh.transformed(&s.links_W[ls.link]),
-            RGBColor(230, 180, 40),
-        );
-    }
-    add(
-        &r.segment_mesh().transformed(&s.segment_W),
-        RGBColor(120, 170, 210),
-    );
-    for (cyl, tip) in r.scene.cylinders.iter().zip(&s.tips_W) {
-        let (back, front, rad) = r.barrel(cyl);
-        add(&tube(&back, &front, rad), RGBColor(90, 90, 95));
-        add(&tube(&front, tip, 0.04), RGBColor(190, 190, 195));
-        let ball = super::sphere_mesh(r.scene.tip_radius_m, 5);
-        let x = crate::model::Iso::translation(tip.x, tip.y, tip.z);
-        let c = if cyl.acting.is_some() {
-            RGBColor(200, 40, 40)
-        } else {
-            RGBColor(120, 60, 60)
-        };
-        add(&ball.transformed(&x), c);
-    }
-    faces
-}
-
-/// A cylinder mesh from `a` to `b` (W).
-pub(super) fn tube(a: &V3, b: &V3, r: Real) -> Mesh {
-    let d = b - a;
-    let len = d.norm().max(1e-6);
-    let rot = nalgebra::UnitQuaternion::rotation_between(&V3::z(), &d).unwrap_or_else(|| {
-        nalgebra::UnitQuaternion::from_axis_angle(&V3::x_axis(), std::f64::consts::PI)
-    });
-    let x = crate::model::Iso::from_parts(nalgebra::Translation3::from((a + b) / 2.0), rot);
-    super::cylinder_mesh(r, len / 2.0, 10).transformed(&x)
 }
 
 /// Paints the faces (far first) with flat shading.
@@ -283,10 +236,12 @@ pub(super) fn line<DB: DrawingBackend>(
     polyline(area, cam, &[(pa.0, pa.1), (pb.0, pb.1)], style)
 }
 
-/// An arrow from `a` to `b` (W) with a screen-space head and a label at its tip.
+/// An arrow from `a` to `b` (W) with a screen-space head and a label at its tip (moved
+/// off the labels already placed).
 pub(super) fn arrow<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     cam: &Camera,
+    labels: &mut Labels,
     a: &V3,
     b: &V3,
     color: RGBColor,
@@ -315,7 +270,8 @@ pub(super) fn arrow<DB: DrawingBackend>(
         ))
         .map_err(err)?;
     }
-    text(area, label, (pb.0 + 6, pb.1 - 8), color)
+    let at = labels.place((pb.0 + 6, pb.1 - 8), label);
+    text(area, label, at, color)
 }
 
 pub(super) fn text<DB: DrawingBackend>(
@@ -328,10 +284,77 @@ pub(super) fn text<DB: DrawingBackend>(
     if s.is_empty() || !inside(at, (w as i32 - 40, h as i32 - 10)) {
         return Ok(());
     }
-    area.draw(&Text::new(
-        s.to_string(),
-        at,
-        ("sans-serif", 15).into_font().color(&color),
-    ))
-    .map_err(err)
+    // on a translucent white box: readable over the painted scene
+    let b = label_box(at, s);
+    let bg = Rectangle::new(
+        [(b[0] - 2, b[1] - 1), (b[2], b[3])],
+        WHITE.mix(0.75).filled(),
+    );
+    area.draw(&bg).map_err(err)?;
+    let font = ("sans-serif", 15).into_font().color(&color);
+    area.draw(&Text::new(s.to_string(), at, font)).map_err(err)
+}
+
+/// The labels placed in one view, so that a new one moves clear of them (the two tips'
+/// force labels were drawn over each other).
+#[derive(Default)]
+pub(super) struct Labels {
+    boxes: Vec<[i32; 4]>,
+}
+
+/// A label's box at `at` (its top-left corner): 15 px sans-serif, about 8.5 px a character.
+pub(super) fn label_box(at: (i32, i32), s: &str) -> [i32; 4] {
+    let w = (s.chars().count() as f64 * 8.5).ceil() as i32;
+    [at.0, at.1, at.0 + w, at.1 + 18]
+}
+
+fn overlap(a: &[i32; 4], b: &[i32; 4]) -> bool {
+    a[0] < b[2] && b[0] < a[2] && a[1] < b[3] && b[1] < a[3]
+}
+
+impl Labels {
+    /// Where to draw `s` wanted at `at`: there, or the nearest free place a line or more
+    /// below or above it; the place is taken.
+    pub(super) fn place(&mut self, at: (i32, i32), s: &str) -> (i32, i32) {
+        let free = |p: (i32, i32), boxes: &[[i32; 4]]| {
+            let b = label_box(p, s);
+            !boxes.iter().any(|o| overlap(&b, o))
+        };
+        let p = (0..40)
+            .map(|k| {
+                (
+                    at.0,
+                    at.1 + 19 * if k % 2 == 0 { k / 2 } else { -(k + 1) / 2 },
+                )
+            })
+            .find(|p| free(*p, &self.boxes))
+            .unwrap_or(at);
+        self.boxes.push(label_box(p, s));
+        p
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// Two tips' labels wanted at the same place (or a few pixels apart) end up apart.
+    #[test]
+    fn labels_do_not_overlap() {
+        let mut l = Labels::default();
+        let a = l.place((300, 200), "tip0 350 N");
+        let b = l.place((300, 200), "tip1 351 N");
+        let c = l.place((306, 195), "sensor F 700 N");
+        assert_eq!(a, (300, 200));
+        let bx = [
+            label_box(a, "tip0 350 N"),
+            label_box(b, "tip1 351 N"),
+            label_box(c, "sensor F 700 N"),
+        ];
+        for i in 0..3 {
+            for j in 0..i {
+                assert!(!overlap(&bx[i], &bx[j]), "{:?} {:?}", bx[i], bx[j]);
+            }
+        }
+    }
 }
