@@ -172,7 +172,7 @@ impl RunDir {
     /// runs it again.
     pub fn write_scenario(&self, sc: &Scenario, urdf: &Path) -> Result<()> {
         let mut copy = sc.clone();
-        copy.urdf = relative_to(urdf, &self.path)
+        copy.urdf = crate::scenario::relative_to(urdf, &self.path)
             .or_else(|| std::fs::canonicalize(urdf).ok())
             .unwrap_or_else(|| urdf.to_path_buf())
             .to_string_lossy()
@@ -277,24 +277,4 @@ pub fn check_run_dir(dir: &Path) -> Result<RunManifest> {
         }
     }
     Ok(RunManifest { summary })
-}
-
-/// `path` relative to directory `base` (both made absolute first).
-pub(crate) fn relative_to(path: &Path, base: &Path) -> Option<PathBuf> {
-    let p = std::fs::canonicalize(path).ok()?;
-    let b = std::fs::canonicalize(base).ok()?;
-    let pc: Vec<_> = p.components().collect();
-    let bc: Vec<_> = b.components().collect();
-    let common = pc.iter().zip(&bc).take_while(|(a, b)| a == b).count();
-    if common <= 1 {
-        return None; // only the root in common: absolute is clearer
-    }
-    let mut out = PathBuf::new();
-    for _ in common..bc.len() {
-        out.push("..");
-    }
-    for c in &pc[common..] {
-        out.push(c);
-    }
-    Some(out)
 }

@@ -63,7 +63,13 @@ fn jobs_and_shards_give_byte_identical_results() {
     args.extend(shards.iter().map(|s| s.as_str()));
     args.extend(["--out", &merged]);
     let o = erector(&args);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // these short runs fail their criteria: merge exits 1 as the unsharded batch does
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     assert_eq!(read(&j1, "runs.csv"), read(&merged, "runs.csv"));
     assert_eq!(read(&j1, "summary.json"), read(&merged, "summary.json"));
     let csv = String::from_utf8(read(&j1, "runs.csv")).unwrap();

@@ -258,7 +258,8 @@ fn merge_refuses_what_is_not_one_whole_batch() {
         erector(&a)
     };
     let o = merge(&[&s0, &s1], &tmp.join("m"));
-    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    // merged; its short runs fail their criteria, so 1 as the unsharded batch
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
     assert_eq!(
         String::from_utf8(read(&tmp.join("m/runs.csv")))
             .unwrap()

@@ -130,7 +130,14 @@ fn compare_and_plot_write_their_files() {
         "--out",
         d,
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // 6 s end before ring contact: both modes fail their criteria, compare exits 1, all
+    // written
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let j: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(dir.join("compare.json")).unwrap()).unwrap();
     // tips touch within one controller sample of each other in the two contact models

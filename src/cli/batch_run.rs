@@ -48,15 +48,26 @@ pub fn run(b: BatchRun) -> anyhow::Result<Done> {
     let bar = super::progress_bar(
         b.quiet,
         expected as u64,
-        "{msg} [{bar:40}] {pos}/{len} runs {elapsed}",
+        "{msg} {bar} {pos}/{len} runs, {prefix}, {elapsed} elapsed, ETA {eta}",
         b.label,
     );
+    let passed = std::sync::atomic::AtomicUsize::new(0);
+    let failed = std::sync::atomic::AtomicUsize::new(0);
+    let count = |p: &std::sync::atomic::AtomicUsize| p.load(std::sync::atomic::Ordering::Relaxed);
     if let Some(bar) = &bar {
         bar.set_position(kept.len() as u64);
+        bar.set_prefix(format!("{} kept", kept.len()));
     }
     let done = |row: &RunRow| {
         store.record(row)?;
+        let which = if row.summary.pass { &passed } else { &failed };
+        which.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
         if let Some(bar) = &bar {
+            bar.set_prefix(format!(
+                "{} passed, {} failed",
+                count(&passed),
+                count(&failed)
+            ));
             bar.inc(1);
         }
         Ok(())

@@ -3,6 +3,7 @@
 use crate::batch;
 use crate::control::Controller;
 use crate::dynamics::{self, crba::crba, jacobian, rnea::rnea, DynData};
+use crate::error::IoContext;
 use crate::scenario::{self, ContactMode};
 use crate::sim::fixtures::{bench_measurements, bench_states, time_it, Stat, BENCH_Q, BENCH_QD};
 use crate::sim::{self, run::trace_schema};
@@ -13,9 +14,9 @@ use std::time::Instant;
 
 #[derive(Args, Debug)]
 pub struct BenchArgs {
-    /// The scenario (default scenarios/paper.toml).
-    #[arg(default_value = "scenarios/paper.toml")]
-    pub scenario: PathBuf,
+    /// The scenario (default scenarios/paper.toml, or the copy of it built into the binary
+    /// when run outside the checkout).
+    pub scenario: Option<PathBuf>,
     /// Print the figures as JSON.
     #[arg(long)]
     pub json: bool,
@@ -60,6 +61,41 @@ pub struct Bench {
     pub montecarlo_runs_per_s_jobs1: f64,
     pub montecarlo_runs_per_s_all: f64,
     pub cores: usize,
+}
+
+/// The paper scenario and the erector's URDF as built into the binary (the same files).
+const PAPER_TOML: &str = include_str!("../../scenarios/paper.toml");
+const ERECTOR_URDF: &str = include_str!("../../models/erector.urdf");
+
+/// The scenario to measure: the one given, `scenarios/paper.toml` here, or else the built-in
+/// copy written to a temporary directory (removed when the returned guard drops).
+fn bench_scenario(given: Option<&Path>) -> anyhow::Result<(PathBuf, Option<TempCopy>)> {
+    if let Some(p) = given {
+        return Ok((p.into(), None));
+    }
+    let here = PathBuf::from("scenarios/paper.toml");
+    if here.exists() {
+        return Ok((here, None));
+    }
+    let dir = std::env::temp_dir().join(format!("erector-bench-paper-{}", std::process::id()));
+    let write = |rel: &str, text: &str| -> anyhow::Result<()> {
+        let p = dir.join(rel);
+        std::fs::create_dir_all(p.parent().unwrap_or(&dir))
+            .and_then(|_| std::fs::write(&p, text))
+            .at(&p, "writing the built-in paper scenario")?;
+        Ok(())
+    };
+    write("scenarios/paper.toml", PAPER_TOML)?;
+    write("models/erector.urdf", ERECTOR_URDF)?;
+    Ok((dir.join("scenarios/paper.toml"), Some(TempCopy(dir))))
+}
+
+/// Removes the built-in scenario's temporary copy.
+struct TempCopy(PathBuf);
+impl Drop for TempCopy {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
 }
 
 /// The controller's model kernels and the controller update, each on changing states.
@@ -179,8 +215,9 @@ fn whole_run(
 }
 
 pub fn run(a: BenchArgs) -> anyhow::Result<()> {
-    let sc = scenario::load(&a.scenario, &a.sets, None, None)?;
-    let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
+    let (path, _keep) = bench_scenario(a.scenario.as_deref())?;
+    let sc = scenario::load(&path, &a.sets, None, None)?;
+    let urdf = sim::setup::resolve_urdf(&sc, &path);
     let b = sim::build(&sc, &urdf)?;
     let k = kernels(&b, &sc);
     let pse = engine_step(&sc, &urdf, ContactMode::Engine)?;

@@ -13,14 +13,18 @@ use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
 pub struct CompareArgs {
+    /// The scenario file (TOML), run once in each contact mode.
     pub scenario: PathBuf,
     /// Output directory (default runs/<scenario name>-compare/).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Override a scenario value: --set ring.rot_x_rad=0.08 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
+    /// Seed of every random draw (model error, sensor noise), the same in both modes.
     #[arg(long)]
     pub seed: Option<u64>,
+    /// No human summary.
     #[arg(long)]
     pub quiet: bool,
     /// Draw the overlays when done.
@@ -171,8 +175,8 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         println!(
             "{}: engine {} / analytic {}; ring contact {} vs {}, C.y force RMS difference {:.2} N, ring impulse {:.1} vs {:.1} N s; wrote {}/compare.json",
             sc.name,
-            if se.pass { "PASS" } else { "FAIL" },
-            if sa.pass { "PASS" } else { "FAIL" },
+            super::verdict_word(se.pass),
+            super::verdict_word(sa.pass),
             never(se.t_ring_contact_s),
             never(sa.t_ring_contact_s),
             diff.force_y_rms_diff_n,

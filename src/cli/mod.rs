@@ -57,7 +57,10 @@ pub enum Command {
     /// Draw the paper's figures (SVG and PNG) from a run, a Monte Carlo batch or a comparison.
     ///
     /// Example: erector plot runs/paper (after `erector run scenarios/paper.toml`)
-    Plot { dir: std::path::PathBuf },
+    Plot {
+        /// A finished run, Monte Carlo (with --traces), comparison or sweep directory.
+        dir: std::path::PathBuf,
+    },
     /// A Rerun recording (.rrd) of a finished run or compare: the 3D scene, forces and curves
     /// on one timeline (needs the `rerun` feature); `--stills OUTDIR`: PNG stills instead.
     ///
@@ -134,10 +137,42 @@ pub fn progress_bar(
 ) -> Option<indicatif::ProgressBar> {
     (!quiet && std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
         let b = indicatif::ProgressBar::new(len);
-        b.set_style(indicatif::ProgressStyle::with_template(template).unwrap());
+        // `{bar}` in a template becomes the terminal-wide bar, coloured unless NO_COLOR
+        let bar = if color(false) {
+            "{wide_bar:.cyan/blue}"
+        } else {
+            "{wide_bar}"
+        };
+        let t = template.replace("{bar}", bar);
+        b.set_style(
+            indicatif::ProgressStyle::with_template(&t)
+                .unwrap()
+                .progress_chars("=> "),
+        );
         b.set_message(msg);
         b
     })
+}
+
+/// Whether to colour output: stdout (or stderr, `err`) is a terminal and `NO_COLOR` is
+/// unset or empty (no-color.org).
+pub fn color(err: bool) -> bool {
+    let tty = if err {
+        std::io::IsTerminal::is_terminal(&std::io::stderr())
+    } else {
+        std::io::IsTerminal::is_terminal(&std::io::stdout())
+    };
+    tty && std::env::var_os("NO_COLOR").is_none_or(|v| v.is_empty())
+}
+
+/// `PASS` in green or `FAIL` in red (plain without colour).
+pub fn verdict_word(pass: bool) -> String {
+    let (w, code) = if pass { ("PASS", "32") } else { ("FAIL", "31") };
+    if color(false) {
+        format!("\x1b[1;{code}m{w}\x1b[0m")
+    } else {
+        w.into()
+    }
 }
 
 /// Worker threads: `--jobs`, else every core.

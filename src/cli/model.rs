@@ -17,11 +17,15 @@ pub enum ModelCmd {
     /// Validate a URDF only (exit 0 if the model loads, 2 with the error otherwise).
     ///
     /// Example: erector model check models/erector.urdf
-    Check { urdf: PathBuf },
+    Check {
+        /// The URDF file.
+        urdf: PathBuf,
+    },
 }
 
 #[derive(Args, Debug)]
 pub struct InspectArgs {
+    /// The URDF file.
     pub urdf: PathBuf,
     /// Joint positions, comma separated, URDF order (default all zero).
     #[arg(long, allow_hyphen_values = true)]
@@ -46,6 +50,8 @@ struct Pose {
 #[derive(Serialize)]
 struct Inspect {
     joint_names: Vec<String>,
+    /// Each joint's unit: `rad` (revolute) or `m` (prismatic).
+    units: Vec<&'static str>,
     q: Vec<f64>,
     qd: Vec<f64>,
     mass_matrix: Vec<Vec<f64>>,
@@ -70,11 +76,19 @@ fn vector(arg: &Option<String>, n: usize, what: &str, file: &PathBuf) -> anyhow:
         None => Ok(vec![0.0; n]),
         Some(s) => {
             let v = parse_list(s).map_err(|e| Error::Input(format!("--{what}: {e}")))?;
-            if v.len() != n || v.iter().any(|x| !x.is_finite()) {
+            if v.len() != n {
                 return Err(Error::Input(format!(
-                    "--{what}: expected {n} finite values (the movable joints of {}), got {}",
+                    "--{what}: expected {n} values (the movable joints of {}), got {}",
                     file.display(),
                     v.len()
+                ))
+                .into());
+            }
+            if let Some(k) = v.iter().position(|x| !x.is_finite()) {
+                return Err(Error::Input(format!(
+                    "--{what}: value {} is {}: every value must be a finite number",
+                    k + 1,
+                    v[k]
                 ))
                 .into());
             }
@@ -114,9 +128,15 @@ pub fn run(cmd: ModelCmd) -> anyhow::Result<()> {
             let n = m.nq();
             let q = vector(&a.q, n, "q", &a.urdf)?;
             let qd = vector(&a.qd, n, "qd", &a.urdf)?;
-            let frame = m
-                .frame_id(&a.frame)
-                .map_err(|e| Error::Input(format!("{}: {}", a.urdf.display(), e.issue)))?;
+            let frame = m.frame_id(&a.frame).map_err(|e| {
+                let names: Vec<&str> = m.frames.iter().map(|f| f.name.as_str()).collect();
+                Error::Input(format!(
+                    "{}: --frame: {} (its links: {})",
+                    a.urdf.display(),
+                    e.issue,
+                    names.join(", ")
+                ))
+            })?;
             let mut d = DynData::new(&m);
             let dm = crba(&m, &mut d, &q).clone();
             let (mut c, mut g, mut f) = (vec![0.0; n], vec![0.0; n], vec![0.0; n]);
@@ -131,7 +151,17 @@ pub fn run(cmd: ModelCmd) -> anyhow::Result<()> {
                     .map(|r| mm.row(r).iter().copied().collect())
                     .collect()
             };
+            let units = m
+                .joints
+                .iter()
+                .map(|j| match j.kind {
+                    crate::model::JointKind::Revolute => "rad",
+                    crate::model::JointKind::Prismatic => "m",
+                    crate::model::JointKind::Fixed => "-",
+                })
+                .collect();
             let out = Inspect {
+                units,
                 joint_names: m.joint_names().iter().map(|s| s.to_string()).collect(),
                 q,
                 qd,
@@ -166,25 +196,31 @@ fn print_text(o: &Inspect) {
             .join(" ")
     };
     println!("joints: {}", o.joint_names.join(", "));
-    println!("q:  {}", v(&o.q));
-    println!("qd: {}", v(&o.qd));
-    println!("mass matrix D(q):");
+    println!("units:  {}", o.units.join(", "));
+    println!("q (rad or m):      {}", v(&o.q));
+    println!("qd (rad/s or m/s): {}", v(&o.qd));
+    println!("mass matrix D(q) (kg m^2 between revolute joints, kg m mixed, kg prismatic):");
     for r in &o.mass_matrix {
         println!("  {}", v(r));
     }
+    println!("efforts below: N m (revolute) or N (prismatic)");
     println!("coriolis C(q,qd)qd: {}", v(&o.coriolis));
     println!("gravity phi(q):     {}", v(&o.gravity));
     println!("friction Fv qd:     {}", v(&o.friction));
-    println!("jacobian of '{}' (rows vx vy vz wx wy wz, in W):", o.frame);
+    println!(
+        "jacobian of '{}' (rows vx vy vz (m/s), wx wy wz (rad/s) per unit qd, in W):",
+        o.frame
+    );
     for r in &o.jacobian {
         println!("  {}", v(r));
     }
-    println!("jdot_qdot: {}", v(&o.jdot_qdot));
+    println!("jdot_qdot (m/s^2, rad/s^2): {}", v(&o.jdot_qdot));
     println!(
-        "pose of '{}': position {}",
+        "pose of '{}' in W: position (m) {}",
         o.frame,
         v(&o.segment_pose.position)
     );
+    println!("rotation matrix R_W (columns: the frame's axes in W):");
     for r in &o.segment_pose.rotation {
         println!("  {}", v(r));
     }

@@ -9,6 +9,7 @@ use std::path::PathBuf;
 
 #[derive(Args, Debug)]
 pub struct MonteCarloArgs {
+    /// The scenario file (TOML); every run is it with its own seed.
     pub scenario: PathBuf,
     /// Number of runs (each with its own controller-model draw).
     #[arg(long)]
@@ -25,8 +26,10 @@ pub struct MonteCarloArgs {
     /// Output directory (default runs/<scenario name>-montecarlo/).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// Override a scenario value for every run: --set ring.rot_x_rad=0.08 (repeatable).
     #[arg(long = "set", value_name = "KEY=VALUE")]
     pub sets: Vec<String>,
+    /// Contact model (default: the scenario's).
     #[arg(long, value_enum)]
     pub contact: Option<ContactArg>,
     /// Also write every run's trace (DIR/runs/runNNNN/trace.csv).
@@ -35,6 +38,7 @@ pub struct MonteCarloArgs {
     /// Draw Fig. 12 when done (needs --traces).
     #[arg(long)]
     pub plot: bool,
+    /// No progress bar or human summary.
     #[arg(long)]
     pub quiet: bool,
     /// Print the batch summary as JSON.

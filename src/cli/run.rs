@@ -59,7 +59,7 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let bar = super::progress_bar(
         a.quiet,
         1000,
-        "{msg} [{bar:40}] {percent}% {elapsed}",
+        "{msg} {bar} {percent:>3}% {elapsed} elapsed, ETA {eta}",
         sc.name.clone(),
     );
     let result = sim::run::run(&mut built, Some(&mut trace), |f| {
@@ -121,7 +121,7 @@ pub fn print_summary(s: &crate::report::Summary, out: &Path) {
         s.scenario,
         s.contact,
         s.seed,
-        if s.pass { "PASS" } else { "FAIL" }
+        super::verdict_word(s.pass)
     );
     println!(
         "  tips touch at {}, ring contact at {}",

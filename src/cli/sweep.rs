@@ -22,6 +22,7 @@ pub struct SweepArgs {
     /// Output directory (default runs/<sweep name>/).
     #[arg(long)]
     pub out: Option<PathBuf>,
+    /// No progress bar or human summary.
     #[arg(long)]
     pub quiet: bool,
     /// Print the batch summary as JSON.

@@ -84,7 +84,7 @@ fn with_base(
         let rel = if Path::new(&urdf).is_absolute() {
             PathBuf::from(&urdf)
         } else {
-            crate::output::relative_to(&at, dir).unwrap_or_else(|| canonical(&at))
+            super::load::relative_to(&at, dir).unwrap_or_else(|| canonical(&at))
         };
         merged.insert("urdf".into(), rel.to_string_lossy().into_owned().into());
     }

@@ -288,3 +288,23 @@ pub fn fnv64(text: &str) -> u64 {
 pub fn scenario_hash(sc: &Scenario) -> String {
     format!("{:016x}", fnv64(&toml::to_string(sc).unwrap_or_default()))
 }
+
+/// `path` relative to directory `base` (both made absolute first).
+pub fn relative_to(path: &Path, base: &Path) -> Option<PathBuf> {
+    let p = std::fs::canonicalize(path).ok()?;
+    let b = std::fs::canonicalize(base).ok()?;
+    let pc: Vec<_> = p.components().collect();
+    let bc: Vec<_> = b.components().collect();
+    let common = pc.iter().zip(&bc).take_while(|(a, b)| a == b).count();
+    if common <= 1 {
+        return None; // only the root in common: absolute is clearer
+    }
+    let mut out = PathBuf::new();
+    for _ in common..bc.len() {
+        out.push("..");
+    }
+    for c in &pc[common..] {
+        out.push(c);
+    }
+    Some(out)
+}

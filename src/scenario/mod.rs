@@ -15,8 +15,8 @@ pub use controller::*;
 pub use environment::*;
 pub use faults::*;
 pub use load::{
-    apply_sets, apply_sets_as, fnv64, load, load_scenario, parse_scenario, scenario_hash,
-    suggest_unknown, ScenarioError,
+    apply_sets, apply_sets_as, fnv64, load, load_scenario, parse_scenario, relative_to,
+    scenario_hash, suggest_unknown, ScenarioError,
 };
 pub use sensing::*;
 pub use validate::validate;
