@@ -13,10 +13,10 @@ $E montecarlo --force scenarios/paper.toml --runs 50 --jobs 2 --quiet $PAPER --s
 tmp=$(mktemp -d)
 $E montecarlo --force scenarios/paper.toml --runs 50 --jobs 2 --quiet --traces --out "$tmp" || [ $? -eq 1 ]
 $E plot "$tmp" && cp "$tmp"/fig12_montecarlo.* results/montecarlo/ && rm -rf "$tmp"
-$E compare --force scenarios/paper.toml --quiet --plot --out results/compare
-$E sweep --force scenarios/sweep_misalignment_slot.toml --jobs 2 --quiet --out results/sweep_misalignment_slot
+$E compare --force scenarios/paper.toml --quiet --plot --out results/compare || [ $? -eq 1 ]
+$E sweep --force scenarios/sweep_misalignment_slot.toml --jobs 2 --quiet --out results/sweep_misalignment_slot || [ $? -eq 1 ]
 $E plot results/sweep_misalignment_slot
-$E sweep --force scenarios/sweep_segment_tolerances.toml --jobs 2 --quiet --out results/sweep_segment_tolerances
+$E sweep --force scenarios/sweep_segment_tolerances.toml --jobs 2 --quiet --out results/sweep_segment_tolerances || [ $? -eq 1 ]
 $E plot results/sweep_segment_tolerances
 for v in sweep_variants sweep_variants_doi10k; do
   $E sweep --force scenarios/$v.toml --jobs 2 --quiet --out results/$v || [ $? -eq 1 ]

@@ -283,7 +283,7 @@ fn merge_refuses_what_is_not_one_whole_batch() {
     let csv = String::from_utf8(read(&s1.join("runs.csv"))).unwrap();
     let rows: Vec<&str> = csv.lines().collect();
     let mut cells: Vec<&str> = rows[1].split(',').collect();
-    let stable = cells.len() - 2; // the columns end stable,pass
+    let stable = cells.len() - 3; // the columns end stable,pass,failed
     cells[stable] = "maybe";
     let maybe = format!("{}\n{}\n{}\n", rows[0], cells.join(","), rows[2]);
     let dup = format!("{}\n{}\n{}\n{}\n", rows[0], rows[1], rows[1], rows[2]);

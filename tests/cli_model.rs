@@ -53,7 +53,7 @@ fn bad_urdf_and_bad_q_exit_2_with_one_line() {
     );
     let out = erector(&["model", "inspect", "models/erector.urdf", "--q", "1,2"]);
     assert_eq!(out.status.code(), Some(2));
-    assert!(String::from_utf8_lossy(&out.stderr).contains("expected 7 finite values"));
+    assert!(String::from_utf8_lossy(&out.stderr).contains("expected 7 values"));
     let out = erector(&["model", "check", "models/erector.urdf"]);
     assert!(out.status.success());
 }

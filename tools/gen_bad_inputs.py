@@ -64,7 +64,7 @@ sw("sw_steps_zero.toml", '[[param]]\nkey = "ring.rot_x_rad"\nrange = [0.0, 0.1]\
 sw("sw_missing_base.toml", '[[param]]\nkey = "ring.rot_x_rad"\nvalues = [0.0]\n', "nosuch.toml", head='name = "bad_sweep"\nbase = "nosuch.toml"\n')
 sw("sw_bad_base.toml", '[[param]]\nkey = "ring.rot_x_rad"\nvalues = [0.0]\n', "sc_phi_400.toml", head='name = "bad_sweep"\nbase = "sc_phi_400.toml"\n')
 sw("sw_unknown_key.toml", 'runs_per_pt = 2\n[[param]]\nkey = "ring.rot_x_rad"\nvalues = [0.0]\n', "unknown key `runs_per_pt`: did you mean `runs_per_point`?")
-sw("sw_no_params.toml", "", "param")
+sw("sw_no_params.toml", "runs_per_point = 2\n", "no [[param]]")  # a sweep key, no parameters
 sw("sw_value_out_of_range.toml", '[[param]]\nkey = "segment.phi_deg"\nvalues = [44.0, 500.0]\n', "segment.phi_deg = 500: must be in (0, 360)")
 
 # URDFs derived from the shipped model

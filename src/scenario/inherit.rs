@@ -6,9 +6,10 @@ use super::load::{err, toml_error, ScenarioError};
 use super::Scenario;
 use std::path::{Path, PathBuf};
 
-/// The top-level `[[param]]` of a sweep file, read as a scenario by mistake.
+/// A sweep file (its `[[param]]` or a key only sweeps have) read as a scenario by mistake.
 pub(super) fn refuse_sweep(table: &toml::Table, file: &Path) -> Result<(), ScenarioError> {
-    if table.contains_key("param") {
+    const SWEEP_ONLY: [&str; 5] = ["param", "runs_per_point", "samples", "common_seeds", "set"];
+    if SWEEP_ONLY.iter().any(|k| table.contains_key(*k)) {
         return Err(err(
             file,
             "this is a sweep file (it has [[param]]): run it with `erector sweep FILE`",

@@ -157,18 +157,23 @@ impl<'a> Loop<'a> {
             f_d: self.b.scenario.controller.f_d_n,
         });
         let in_contact = tip_f > 1.0 || ring_f > 1.0;
-        if !in_contact && trace.is_none() {
-            return Ok(()); // sensing beside truth is for the contact statistics and the trace
+        let judging = self.metrics.force_window(t);
+        if !in_contact && !judging && trace.is_none() {
+            // sensing beside truth is for the contact statistics, the force-tracking
+            // criteria and the trace
+            return Ok(());
         }
         let q_est =
             UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(st.R_WT));
         let sensing = sensing_beside_truth(st, &truth, &x_wt, &q_est);
+        if judging {
+            let f_d = self.b.scenario.controller.f_d_n;
+            self.metrics.push_force_tracking(t, sensing.true_C[1], f_d);
+        }
         if in_contact {
             for (a, e) in self.stroke_err.iter_mut().enumerate() {
                 *e = self.meas.strokes[a] - truth.stroke(a);
             }
-            let f_d = self.b.scenario.controller.f_d_n;
-            self.metrics.push_force_tracking(t, sensing.true_C[1], f_d);
             self.metrics.sensing.push(&SenseSample {
                 wrench_err_C: &sensing.sense_err_C,
                 true_fy: sensing.true_C[1],
@@ -176,9 +181,27 @@ impl<'a> Loop<'a> {
                 stroke_err: &self.stroke_err,
             });
         }
-        let Some(w) = trace else {
-            return Ok(());
-        };
+        match trace {
+            Some(w) => self.write_row(w, t, st, &x_wt, &q_est, sensing, (fa, fg), (ring_f, tip_f)),
+            None => Ok(()),
+        }
+    }
+
+    /// The trace row of the sample (`faces`: face angle and gap; `forces`: ring and largest
+    /// tip force).
+    #[allow(clippy::too_many_arguments)]
+    fn write_row(
+        &mut self,
+        w: &mut TraceWriter,
+        t: Real,
+        st: &crate::control::ControlStatus,
+        x_wt: &Iso,
+        q_est: &UnitQuaternion<Real>,
+        sensing: crate::trace::Sensing,
+        (fa, fg): (Real, Real),
+        (ring_f, tip_f): (Real, Real),
+    ) -> crate::error::Result<()> {
+        let truth = self.b.plant.truth();
         for (r, s) in self.sources.iter_mut().zip(truth.sources()) {
             *r = SourceRecord {
                 force_W: s.force_W.into(),
@@ -215,7 +238,7 @@ impl<'a> Loop<'a> {
             qd: &self.qd,
             tau: &self.tau,
             seg: pose6(&x_wt.translation.vector, &x_wt.rotation),
-            est: pose6(&st.p_WT, &q_est),
+            est: pose6(&st.p_WT, q_est),
             sensor_C: st.wrench_C,
             sensing,
             sources: &self.sources,
