@@ -38,6 +38,10 @@ pub struct ControlStatus {
     pub R_WC: Matrix3<Real>,
     pub p_WF: V3,
     pub tips_acting: usize,
+    /// The momentum observer's estimate of the wrench on the segment in C, about the control
+    /// point (as `wrench_C`), and its residual's part outside the range of Jᵀ.
+    pub est_C: [Real; 6],
+    pub est_outside: Real,
 }
 
 /// Where the acting thrust cylinders are: each tip (ball centre) at stroke 0 and the axis it
@@ -70,4 +74,8 @@ pub struct ControllerSetup {
     /// The flange sensor's payload compensation; `None` for the ideal sensor (its reading is
     /// the contact wrench).
     pub payload: Option<super::payload::PayloadSetup>,
+    /// The Coulomb friction the controller believes per model joint (N m or N) and its
+    /// smoothing velocity (issue 16: subtracted from the measured efforts).
+    pub coulomb_model: Vec<Real>,
+    pub coulomb_velocity: Real,
 }

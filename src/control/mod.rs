@@ -26,6 +26,7 @@
 mod io;
 pub mod laws;
 pub mod linearization;
+pub mod momentum;
 pub mod observer;
 pub mod payload;
 pub mod selection;
@@ -102,6 +103,8 @@ pub struct Controller {
     /// The tips acting at this sample (eq. 7-8), scratch.
     acting_W: Vec<V3>,
     fric: Vec<Real>,
+    /// The momentum observer's wrench estimate (issue 16), every update.
+    sensorless: momentum::Sensorless,
     tau: Vec<Real>,
     updates: u64,
     cond: Real,
@@ -146,6 +149,11 @@ impl Controller {
             },
             acting_W: Vec::with_capacity(setup.cylinders.p0_W.len()),
             fric: vec![0.0; n],
+            sensorless: momentum::Sensorless::new(
+                &cfg.observer,
+                setup.coulomb_model.clone(),
+                setup.coulomb_velocity,
+            ),
             tau: vec![0.0; n],
             updates: 0,
             cond: 1.0,
@@ -168,6 +176,7 @@ impl Controller {
     pub fn update(&mut self, m: &Measurements) -> &ControlStatus {
         let terms = self.model_terms(&m.q, &m.qd);
         let (p_C, R_WC) = self.constraint_frame(&m.strokes, &terms);
+        self.observe(m, &terms);
         let (sensed, raw_S, comp_S) = self.sense_wrench(m, &terms, &R_WC);
         let (hold_laws, gain) = self.supervise(&sensed, &terms);
         let s_y = gain * self.select(sensed.F_C[1]);
@@ -193,6 +202,8 @@ impl Controller {
             R_WC,
             p_WF: terms.p_F,
             tips_acting: self.acting_W.len(),
+            est_C: self.estimate_C(&R_WC),
+            est_outside: self.sensorless.last.outside,
         };
         &self.status
     }

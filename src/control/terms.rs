@@ -71,6 +71,9 @@ impl Controller {
         x: &Terms,
         R_WC: &Matrix3<Real>,
     ) -> (Sensed, [Real; 6], [Real; 6]) {
+        if self.cfg.force_source == crate::scenario::ForceSource::Observer {
+            return self.observed(R_WC);
+        }
         let held = self.ft.check(&m.ft);
         let (f, t) = (self.ft.force_S, self.ft.torque_S);
         let raw = Vector6::new(f.x, f.y, f.z, t.x, t.y, t.z);
@@ -100,5 +103,30 @@ impl Controller {
         };
         let arr = |v: &Vector6<Real>| [v[0], v[1], v[2], v[3], v[4], v[5]];
         (sensed, arr(&raw), arr(&w))
+    }
+
+    /// The observer's estimate as the sensed wrench (`force_source = "observer"`; the F/T
+    /// reading is not looked at, and nothing is held).
+    fn observed(&self, R_WC: &Matrix3<Real>) -> (Sensed, [Real; 6], [Real; 6]) {
+        let w = &self.sensorless.last.wrench_W;
+        let (f_W, t_F) = (V3::new(w[0], w[1], w[2]), V3::new(w[3], w[4], w[5]));
+        let rc = R_WC.transpose();
+        let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_F).iter()).copied());
+        let sensed = Sensed {
+            f_W,
+            t_F,
+            F_C,
+            held: false,
+        };
+        (sensed, [0.0; 6], [0.0; 6])
+    }
+
+    /// The observer's estimate in C about the control point (for the trace).
+    pub(super) fn estimate_C(&self, R_WC: &Matrix3<Real>) -> [Real; 6] {
+        let w = &self.sensorless.last.wrench_W;
+        let rc = R_WC.transpose();
+        let f = rc * V3::new(w[0], w[1], w[2]);
+        let t = rc * V3::new(w[3], w[4], w[5]);
+        [f.x, f.y, f.z, t.x, t.y, t.z]
     }
 }

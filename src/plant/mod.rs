@@ -42,6 +42,11 @@ pub struct Plant {
     engine_observer: Option<fn(bool)>,
     /// The flange sensor's payload, tracked every step (see [`Plant::track_flange`]).
     flange: Option<flange::Flange>,
+    /// The joints' Coulomb friction (model order, N m or N; empty: none), smoothed as
+    /// `c tanh(q̇ / v)`, and the scratch of the efforts it leaves.
+    coulomb: Vec<Real>,
+    coulomb_v: Real,
+    tau_net: Vec<Real>,
 }
 
 impl Plant {
@@ -64,6 +69,30 @@ impl Plant {
             engine_time: Duration::ZERO,
             engine_observer: None,
             flange: None,
+            coulomb: Vec::new(),
+            coulomb_v: 1.0,
+            tau_net: Vec::new(),
+        }
+    }
+
+    /// The joints' friction beyond the URDF's viscous damping: Coulomb levels `coulomb`
+    /// (model order) smoothed over `v` (rad/s or m/s), and the engine's viscous damping
+    /// scaled per joint by `viscous_scale`.
+    pub fn set_friction(&mut self, coulomb: &[Real], v: Real, viscous_scale: &[Real]) {
+        if coulomb.iter().any(|c| *c != 0.0) {
+            self.coulomb = coulomb.to_vec();
+            self.coulomb_v = v;
+            self.tau_net = vec![0.0; coulomb.len()];
+        }
+        if viscous_scale.iter().any(|s| *s != 1.0) {
+            let d: Vec<Real> = self
+                .mb
+                .damping()
+                .iter()
+                .zip(viscous_scale)
+                .map(|(d, s)| d * s)
+                .collect();
+            self.mb.set_damping(&d);
         }
     }
 
@@ -80,7 +109,17 @@ impl Plant {
     /// joint efforts, analytic contact (if selected), engine step, contact and cylinder
     /// read-back.
     pub fn step(&mut self, t: Real, tau: &[Real]) {
-        self.mb.set_torques(tau);
+        if self.coulomb.is_empty() {
+            self.mb.set_torques(tau);
+        } else {
+            // explicit, from the velocity at the start of the step: the tanh's slope c / v
+            // times dt over the joint's inertia stays far below 1 (issue 16's levels)
+            self.mb.qd_into(&mut self.tau_net);
+            for (k, t) in self.tau_net.iter_mut().enumerate() {
+                *t = tau[k] - self.coulomb[k] * (*t / self.coulomb_v).tanh();
+            }
+            self.mb.set_torques(&self.tau_net);
+        }
         self.env.command_cylinders(&mut self.mb, t);
         self.mb.apply_torques();
         if self.env.mode == ContactMode::Analytic {

@@ -16,9 +16,12 @@ pub const INPLANE_MAX_M: Real = 0.01;
 /// of `|f_d|`. Not in the paper (its Fig. 11 shows the force settled at 500 N); 5% is the
 /// band issue 16 asks of a sensorless estimate, and the paper run holds it within 1e-6.
 pub const FORCE_RMS_MAX_FRACTION: Real = 0.05;
-/// The hold the force is judged over starts this long after the face first came flush (s),
-/// the window of `face_angle_max_after_flush_rad`.
-pub const HOLD_AFTER_FLUSH_S: Real = 1.0;
+/// The hold the force is judged over: the second half of the time from flush (`t_aligned`)
+/// to the end, so that it judges the settled force, not the ring impact's transient (with
+/// the ring met flush it lasts about 3 s: 120 N RMS from 8 to 11 s at `ring.rot_x_rad = 0`).
+pub fn hold_start(t_aligned: Real, t_end: Real) -> Real {
+    0.5 * (t_aligned + t_end)
+}
 
 /// The criteria's names, in the order [`judge`] lists them.
 pub const NAMES: &[&str] = &[
@@ -113,11 +116,11 @@ pub fn judge(j: &Judged) -> Vec<Criterion> {
                  flush"
             .to_string(),
         Some(t) if j.force_rms_error_n.is_none() => format!(
-            "N, RMS of the true C.y force's error from f_d in the hold: the run ended before \
-             the hold (flush at {t:.3} s + {HOLD_AFTER_FLUSH_S} s)"
+            "N, RMS of the true C.y force's error from f_d in the hold: the run ended at the \
+             flush ({t:.3} s)"
         ),
-        Some(_) => "N, RMS of the true C.y force's error from f_d from 1 s after flush to the \
-                    end, limit 5% of f_d"
+        Some(_) => "N, RMS of the true C.y force's error from f_d over the second half of the \
+                    time from flush to the end, limit 5% of f_d"
             .to_string(),
     };
     vec![

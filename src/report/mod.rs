@@ -49,6 +49,7 @@ pub struct Metrics {
     /// The hold's force tracking (true C.y force − f_d).
     pub force_hold: ErrAcc,
     pub force_push: ErrAcc,
+    t_end: Real,
 }
 
 /// Sum of squares and largest magnitude of an error.
@@ -124,6 +125,7 @@ pub struct Sample<'a> {
 
 impl Metrics {
     pub fn push(&mut self, s: &Sample) {
+        self.t_end = s.t_end;
         if self.t_cyl.is_none() && s.tip_force_n > 1.0 {
             self.t_cyl = Some(s.t);
         }
@@ -215,8 +217,8 @@ impl Metrics {
 
     /// Force tracking: one sample of the true C.y force the erector transmits, counted in
     /// the push (from 1 s after the tips touch until ring contact, the window of
-    /// `force_y_mean_n`) and in the hold (from `HOLD_AFTER_FLUSH_S` after flush), in contact
-    /// or not (a segment bouncing off the tips is a force not tracked).
+    /// `force_y_mean_n`) and in the hold ([`criteria::hold_start`] to the end), in contact or
+    /// not (a segment bouncing off the tips is a force not tracked).
     pub fn push_force_tracking(&mut self, t: Real, true_fy: Real, f_d: Real) {
         let e = (true_fy - f_d).abs();
         let a = if e.is_finite() { e } else { Real::INFINITY };
@@ -229,12 +231,14 @@ impl Metrics {
         }
     }
 
-    /// Whether `t` (a sample already pushed) is in the push or the hold window.
+    /// Whether `t` (a sample already pushed) is in the push or the hold window (the hold:
+    /// the second half of the time from flush to the end, once the ring impact's force
+    /// transient has settled; with the ring met flush that transient lasts about 3 s).
     fn windows(&self, t: Real) -> (bool, bool) {
         let pushing = self.t_cyl.is_some_and(|tc| t >= tc + 1.0) && self.t_ring.is_none();
         let holding = self
             .t_aligned
-            .is_some_and(|ta| t >= ta + criteria::HOLD_AFTER_FLUSH_S);
+            .is_some_and(|ta| t >= criteria::hold_start(ta, self.t_end));
         (pushing, holding)
     }
 

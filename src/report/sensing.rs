@@ -29,6 +29,12 @@ pub struct SensingSummary {
     pub wrench_C: BTreeMap<String, ErrorStat>,
     pub pose_C: BTreeMap<String, ErrorStat>,
     pub stroke_m: ErrorStat,
+    /// The momentum observer's estimate (issue 16) against the truth, per wrench axis in C,
+    /// in every run (whichever wrench the laws close on), and its C.y mean.
+    #[serde(default)]
+    pub estimate_C: BTreeMap<String, ErrorStat>,
+    #[serde(default)]
+    pub estimate_force_y_mean_n: Real,
 }
 
 /// One sample's errors (compensated − true wrench, estimate − truth pose, sensed − true
@@ -39,6 +45,7 @@ pub struct SenseSample<'a> {
     pub true_fy: Real,
     pub pose_err_C: &'a [Real; 6],
     pub stroke_err: &'a [Real],
+    pub est_err_C: &'a [Real; 6],
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -76,6 +83,8 @@ pub struct SensingStats {
     wrench: [Acc; 6],
     pose: [Acc; 6],
     stroke: Acc,
+    est: [Acc; 6],
+    est_fy_sum: Real,
 }
 
 impl SensingStats {
@@ -93,6 +102,10 @@ impl SensingStats {
         for e in s.stroke_err {
             self.stroke.push(*e);
         }
+        for k in 0..6 {
+            self.est[k].push(s.est_err_C[k]);
+        }
+        self.est_fy_sum += s.true_fy + s.est_err_C[1];
     }
 
     /// The block, if any sample was in contact.
@@ -113,6 +126,12 @@ impl SensingStats {
                 .map(|(k, a)| (k.to_string(), a.stat()))
                 .collect(),
             stroke_m: self.stroke.stat(),
+            estimate_C: WRENCH
+                .iter()
+                .zip(&self.est)
+                .map(|(k, a)| (k.to_string(), a.stat()))
+                .collect(),
+            estimate_force_y_mean_n: self.est_fy_sum / self.samples as Real,
         })
     }
 }

@@ -1,5 +1,6 @@
 //! The hybrid controller's configuration (paper §3): the law of each C axis, the gains of
 //! eq. (16)-(24) with the paper's §3.7 values as defaults, the supervision's timings.
+use super::{ForceSource, Observer};
 use crate::Real;
 use serde::{Deserialize, Serialize};
 
@@ -38,6 +39,13 @@ pub struct Controller {
     pub control_point: ControlPoint,
     /// Desired contact force on the segment along C.y (N) (what the sensor should read).
     pub f_d_n: Real,
+    /// The wrench the laws close on: `ft` (the flange sensor) or `observer` (estimated from
+    /// the joint efforts, issue 16). Left out of the written scenario while `ft`.
+    #[serde(skip_serializing_if = "ForceSource::is_default")]
+    pub force_source: ForceSource,
+    /// The momentum observer (runs beside the F/T sensor in every run, for the trace).
+    #[serde(skip_serializing_if = "Observer::is_default")]
+    pub observer: Observer,
     pub selection: Selection,
     pub position: PositionGains,
     pub force: ForceGains,
@@ -200,6 +208,8 @@ impl Default for Controller {
             // the shipped controller (paper.toml); the paper's is `cog` and `dob_hz = 0`
             control_point: ControlPoint::LeadingFace,
             f_d_n: 500.0,
+            force_source: ForceSource::Ft,
+            observer: Observer::default(),
             selection: Selection::default(),
             position: PositionGains::default(),
             force: ForceGains::default(),

@@ -246,9 +246,25 @@ pub fn apply_sets_as(
 /// scenario while at their defaults (so that `--set` finds their keys).
 fn full_table(sc: &Scenario) -> Result<toml::Table, String> {
     let mut table = toml::Table::try_from(sc).map_err(|e| e.to_string())?;
+    let value = |v: Result<toml::Value, toml::ser::Error>| v.map_err(|e| e.to_string());
     if !table.contains_key("stroke") {
-        let v = toml::Value::try_from(&sc.stroke).map_err(|e| e.to_string())?;
-        table.insert("stroke".into(), v);
+        table.insert("stroke".into(), value(toml::Value::try_from(&sc.stroke))?);
+    }
+    if !table.contains_key("actuators") {
+        table.insert(
+            "actuators".into(),
+            value(toml::Value::try_from(&sc.actuators))?,
+        );
+    }
+    if let Some(toml::Value::Table(c)) = table.get_mut("controller") {
+        if !c.contains_key("force_source") {
+            let v = value(toml::Value::try_from(sc.controller.force_source))?;
+            c.insert("force_source".into(), v);
+        }
+        if !c.contains_key("observer") {
+            let v = value(toml::Value::try_from(&sc.controller.observer))?;
+            c.insert("observer".into(), v);
+        }
     }
     Ok(table)
 }

@@ -9,6 +9,7 @@ mod faults;
 mod inherit;
 mod load;
 mod sensing;
+mod sensorless;
 mod validate;
 
 pub use controller::*;
@@ -19,6 +20,7 @@ pub use load::{
     scenario_hash, suggest_unknown, ScenarioError,
 };
 pub use sensing::*;
+pub use sensorless::*;
 pub use validate::validate;
 
 use crate::model::perturb::PerturbSpec;
@@ -63,6 +65,10 @@ pub struct Scenario {
     /// The cylinders' stroke sensors (left out of the written scenario while exact).
     #[serde(default, skip_serializing_if = "Stroke::is_default")]
     pub stroke: Stroke,
+    /// The joints' effort measurement and friction (left out of the written scenario while
+    /// at their defaults: ideal, frictionless beyond the URDF's viscous damping).
+    #[serde(default, skip_serializing_if = "Actuators::is_default")]
+    pub actuators: Actuators,
     #[serde(default)]
     pub controller: Controller,
     /// Injected faults (issue 7); all off by default.

@@ -33,6 +33,7 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     }
     validate_gains(sc, file)?;
     validate_sensing_and_faults(sc, file)?;
+    validate_sensorless(sc, file)?;
     let ratio = 1.0 / (sc.controller.rate_hz * sc.sim.dt_s);
     if ratio < 0.999 || (ratio - ratio.round()).abs() > 1e-6 {
         return Err(err(
@@ -325,6 +326,52 @@ fn validate_sensing_and_faults(sc: &Scenario, file: &Path) -> Result<(), Scenari
             format!(
                 "faults.encoder_glitch.joint = {}: must be 1..6 (q0 is locked, its encoder unused)",
                 f.encoder_glitch.joint
+            ),
+        ));
+    }
+    Ok(())
+}
+
+/// The effort measurement, the friction and the momentum observer (issue 16).
+fn validate_sensorless(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
+    let (a, o) = (&sc.actuators, &sc.controller.observer);
+    let nonneg = [
+        ("actuators.effort_noise", a.effort_noise),
+        ("actuators.effort_resolution", a.effort_resolution),
+        ("actuators.effort_offset", a.effort_offset),
+        ("actuators.coulomb", a.coulomb),
+        ("actuators.coulomb_model_error", a.coulomb_model_error),
+        ("actuators.viscous_error", a.viscous_error),
+        ("controller.observer.tare_start_s", o.tare_start_s),
+        ("controller.observer.tare_duration_s", o.tare_duration_s),
+        ("controller.observer.damping_lambda", o.damping_lambda),
+    ];
+    for (k, v) in nonneg {
+        if !(v.is_finite() && v >= 0.0) {
+            return Err(err(file, format!("{k} = {v}: must be >= 0")));
+        }
+    }
+    if !(a.coulomb_velocity.is_finite() && a.coulomb_velocity > 0.0) {
+        let v = a.coulomb_velocity;
+        return Err(err(
+            file,
+            format!("actuators.coulomb_velocity = {v}: must be > 0"),
+        ));
+    }
+    if a.viscous_error >= 1.0 || a.coulomb_model_error >= 1.0 {
+        return Err(err(
+            file,
+            "actuators.viscous_error and coulomb_model_error must be < 1 (a fraction)",
+        ));
+    }
+    // the observer is a first-order filter integrated at the controller rate: K_O dt < 1
+    let k = o.gain_rad_s;
+    if !(k.is_finite() && k > 0.0 && k < 0.5 * sc.controller.rate_hz) {
+        return Err(err(
+            file,
+            format!(
+                "controller.observer.gain_rad_s = {k}: must be > 0 and below half the controller rate ({} /s)",
+                sc.controller.rate_hz
             ),
         ));
     }

@@ -2,6 +2,7 @@
 //! joint encoders ([`encoder`]), and each thrust cylinder's stroke sensor ([`stroke`]), from
 //! which the controller computes the tip positions with the cylinder geometry it was given.
 //! Noise, bias, low-pass, quantization and dropout are scenario options, all seeded.
+pub mod effort;
 pub mod encoder;
 pub mod ft;
 pub mod stroke;
@@ -30,6 +31,9 @@ pub struct Measurements {
     pub ft: FtReading,
     /// Stroke of each acting cylinder (m), in the order of the plant's acting tips.
     pub strokes: Vec<Real>,
+    /// The efforts the joints' actuators deliver, as their pressure sensors measure them (N m
+    /// or N, model order; 0 for locked joints).
+    pub efforts: Vec<Real>,
 }
 
 impl Measurements {
@@ -41,6 +45,7 @@ impl Measurements {
             qd: vec![0.0; nq],
             ft: FtReading::zero(),
             strokes: vec![0.0; n_tips],
+            efforts: vec![0.0; nq],
         }
     }
 }

@@ -72,5 +72,6 @@ pub fn bench_measurements(b: &Built, q: &[f64], qd: &[f64]) -> Measurements {
             seq: 1,
         },
         strokes: (0..truth.n_tips()).map(|a| truth.stroke(a)).collect(),
+        efforts: vec![0.0; q.len()],
     }
 }

@@ -7,6 +7,7 @@ use crate::model::{self, ModelError, RobotModel};
 use crate::plant::Plant;
 use crate::scenario::Scenario;
 use crate::scene::Sector;
+use crate::sensor::effort::EffortSensors;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
@@ -65,6 +66,8 @@ pub struct Built {
     pub controller_model: RobotModel,
     pub perturbation: Option<PerturbFactors>,
     pub plant: Plant,
+    /// The actuators' effort sensors and friction draws (issue 16).
+    pub efforts: EffortSensors,
     /// Frame ids (in both models) of the segment T and the sensor S.
     pub segment_frame: usize,
     pub sensor_frame: usize,
@@ -135,6 +138,22 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
     check_start_limits(sc, &nominal, &q, &locked)?;
     let mut plant = Plant::build(&nominal, sc, &[(0, sc.robot.q0_rad)], &q, seg_link);
     check_start_overlaps(sc, &plant)?;
+    // the actuators: effort limits of the free joints (a locked one has no actuator here)
+    let limits: Vec<crate::Real> = (0..nominal.nq())
+        .map(|k| {
+            if locked.contains(&k) {
+                0.0
+            } else {
+                nominal.joints[k].effort
+            }
+        })
+        .collect();
+    let efforts = EffortSensors::new(&sc.actuators, &limits, sc.seed);
+    plant.set_friction(
+        &efforts.coulomb_true,
+        sc.actuators.coulomb_velocity,
+        &efforts.viscous_scale,
+    );
     if sc.sensor.model == crate::scenario::SensorModel::Flange {
         let payload =
             nominal
@@ -156,6 +175,7 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
         controller_model,
         perturbation,
         plant,
+        efforts,
         segment_frame,
         sensor_frame,
         locked,
@@ -327,6 +347,8 @@ impl Built {
                 axis_W: Vector3::y(),
             },
             payload: self.payload_setup(),
+            coulomb_model: self.efforts.coulomb_model.clone(),
+            coulomb_velocity: self.scenario.actuators.coulomb_velocity,
         }
     }
 

@@ -94,6 +94,8 @@ impl<'a> Loop<'a> {
         let r_ws = x_ws.rotation.to_rotation_matrix();
         m.ft = self.ft.sample(t, &f_w, &t_w, &r_ws, self.dt_ctrl);
         self.strokes.sample(&self.stroke_true, &mut m.strokes);
+        // the efforts delivered over the last step (the command, before the joints' friction)
+        self.b.efforts.sample(&self.tau, &mut m.efforts);
         x_ws
     }
 
@@ -179,6 +181,7 @@ impl<'a> Loop<'a> {
                 true_fy: sensing.true_C[1],
                 pose_err_C: &sensing.pose_err_C,
                 stroke_err: &self.stroke_err,
+                est_err_C: &sensing.est_err_C,
             });
         }
         match trace {
@@ -381,5 +384,7 @@ pub(super) fn sensing_beside_truth(
         true_C,
         sense_err_C,
         pose_err_C: [dp.x, dp.y, dp.z, dr.x, dr.y, dr.z],
+        est_C: st.est_C,
+        est_err_C: std::array::from_fn(|k| st.est_C[k] - true_C[k]),
     }
 }

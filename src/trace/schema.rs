@@ -8,6 +8,7 @@
 //! | estimate | `est_*`, as `seg_*`, the controller's own forward kinematics |
 //! | sensed wrench | `sensor_C_{fx,fy,fz}_n`, `sensor_C_{tx,ty,tz}_nm` (in C, about the control point: T, or the leading face centre with `controller.control_point = "leading_face"`) |
 //! | sensing beside truth | `raw_S_*` (the raw F/T reading in S, about S), `true_C_*` (the true contact wrench in the controller's C, about its control point), `sense_err_C_*` (`sensor_C − true_C`), `pose_err_C_{x,y,z}_m`, `_{rx,ry,rz}_rad` (estimate − truth of the segment pose, along C) |
+//! | sensorless (issue 16) | `est_C_*` (the momentum observer's estimate of the contact wrench, in C about the control point), `est_err_C_*` (`est_C − true_C`) |
 //! | contact sources | `{ring,tip0,..}_{fx,fy,fz}_n`, `_{px,py,pz}_m`, `_pen_m` (force on the segment, W) |
 //! | cylinders | `cyl{k}_stroke_m`, `cyl{k}_force_n`, `cyl{k}_stroke_sensed_m` per acting cylinder (true stroke, force, the stroke sensor's reading) |
 //! | selection | `S_{x,y,z,rx,ry,rz}` |
@@ -110,6 +111,8 @@ pub struct Columns {
     pub true_C: [usize; 6],
     pub sense_err_C: [usize; 6],
     pub pose_err_C: [usize; 6],
+    pub est_C: [usize; 6],
+    pub est_err_C: [usize; 6],
     /// `[ring, tip0, ...]`, each `[fx fy fz px py pz pen]`.
     pub sources: Vec<[usize; 7]>,
     /// Per acting cylinder `[stroke, force, sensed stroke]`.
@@ -166,6 +169,8 @@ impl Schema {
         let true_C = WRENCH.map(|a| push(format!("true_C_{a}")));
         let sense_err_C = WRENCH.map(|a| push(format!("sense_err_C_{a}")));
         let pose_err_C = POSE.map(|a| push(format!("pose_err_C_{a}")));
+        let est_C = WRENCH.map(|a| push(format!("est_C_{a}")));
+        let est_err_C = WRENCH.map(|a| push(format!("est_err_C_{a}")));
         let sources = (self.source_names().iter())
             .map(|s| SOURCE.map(|a| push(format!("{s}_{a}"))))
             .collect();
@@ -194,6 +199,8 @@ impl Schema {
             true_C,
             sense_err_C,
             pose_err_C,
+            est_C,
+            est_err_C,
             sources,
             cylinders,
             s,
@@ -264,8 +271,9 @@ impl Schema {
     }
 
     pub fn width(&self) -> usize {
-        // poses and wrenches: seg, est, sensor_C, raw_S, true_C, sense_err_C, pose_err_C
-        2 + 3 * self.joints.len() + 42 + 7 * (1 + self.tips) + 3 * self.tips + 12 + STATUS.len()
+        // poses and wrenches: seg, est, sensor_C, raw_S, true_C, sense_err_C, pose_err_C,
+        // est_C, est_err_C
+        2 + 3 * self.joints.len() + 54 + 7 * (1 + self.tips) + 3 * self.tips + 12 + STATUS.len()
     }
 }
 
@@ -284,6 +292,9 @@ pub struct Sensing {
     pub true_C: [Real; 6],
     pub sense_err_C: [Real; 6],
     pub pose_err_C: [Real; 6],
+    /// The momentum observer's estimate (issue 16) and its error from `true_C`.
+    pub est_C: [Real; 6],
+    pub est_err_C: [Real; 6],
 }
 
 /// The controller's and the checks' flags at a sample.
@@ -332,7 +343,14 @@ impl Record<'_> {
         out.extend_from_slice(&self.est);
         out.extend_from_slice(&self.sensor_C);
         let g = &self.sensing;
-        for v in [&g.raw_S, &g.true_C, &g.sense_err_C, &g.pose_err_C] {
+        for v in [
+            &g.raw_S,
+            &g.true_C,
+            &g.sense_err_C,
+            &g.pose_err_C,
+            &g.est_C,
+            &g.est_err_C,
+        ] {
             out.extend_from_slice(v);
         }
         for s in self.sources {
