@@ -23,6 +23,7 @@ for v in sweep_variants sweep_variants_doi10k; do
   $E plot results/$v
 done
 bash results/convergence/run.sh
+bash results/sensorless/run.sh
 find results -name trace.csv -delete
 rm -f results/compare/compare.csv
 python3 tools/readme_tables.py   # the number tables of the READMEs (their prose is by hand)
