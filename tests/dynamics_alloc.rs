@@ -105,6 +105,9 @@ fn controller_update_does_not_allocate() {
             identify_mass: true,
             lowpass_hz: 50.0,
         }),
+        // the momentum observer runs in every update too, with a friction model
+        coulomb_model: vec![100.0; 7],
+        coulomb_velocity: 0.05,
     };
     let mut ctrl = Controller::new(m, &sc.controller, setup);
     let mut meas = Measurements::new(7, 2);

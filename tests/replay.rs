@@ -215,7 +215,13 @@ fn compare_records_both_contact_modes_side_by_side() {
         "--quiet",
         "--replay",
     ]);
-    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    // 5.5 s ends before the ring: both modes fail their criteria (exit 1), all written
+    assert_eq!(
+        o.status.code(),
+        Some(1),
+        "{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     let c = decode(&d.join("replay.rrd"));
     for root in ["engine", "analytic"] {
         let e = format!("/{root}/world/segment");
