@@ -93,14 +93,7 @@ impl Controller {
         };
         let f_W = x.R_WS * w.fixed_rows::<3>(0);
         let t_F = x.R_WS * w.fixed_rows::<3>(3) + (x.p_S - x.p_F).cross(&f_W);
-        let rc = R_WC.transpose();
-        let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_F).iter()).copied());
-        let sensed = Sensed {
-            f_W,
-            t_F,
-            F_C,
-            held,
-        };
+        let sensed = sensed(f_W, t_F, R_WC, held);
         let arr = |v: &Vector6<Real>| [v[0], v[1], v[2], v[3], v[4], v[5]];
         (sensed, arr(&raw), arr(&w))
     }
@@ -110,15 +103,7 @@ impl Controller {
     fn observed(&self, R_WC: &Matrix3<Real>) -> (Sensed, [Real; 6], [Real; 6]) {
         let w = &self.sensorless.last.wrench_W;
         let (f_W, t_F) = (V3::new(w[0], w[1], w[2]), V3::new(w[3], w[4], w[5]));
-        let rc = R_WC.transpose();
-        let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_F).iter()).copied());
-        let sensed = Sensed {
-            f_W,
-            t_F,
-            F_C,
-            held: false,
-        };
-        (sensed, [0.0; 6], [0.0; 6])
+        (sensed(f_W, t_F, R_WC, false), [0.0; 6], [0.0; 6])
     }
 
     /// The observer's estimate in C about the control point (for the trace).
@@ -128,5 +113,18 @@ impl Controller {
         let f = rc * V3::new(w[0], w[1], w[2]);
         let t = rc * V3::new(w[3], w[4], w[5]);
         [f.x, f.y, f.z, t.x, t.y, t.z]
+    }
+}
+
+/// The sensed wrench from a force in W and a torque about the control point, with its
+/// expression in C.
+fn sensed(f_W: V3, t_F: V3, R_WC: &Matrix3<Real>, held: bool) -> Sensed {
+    let rc = R_WC.transpose();
+    let F_C = Vector6::from_iterator((rc * f_W).iter().chain((rc * t_F).iter()).copied());
+    Sensed {
+        f_W,
+        t_F,
+        F_C,
+        held,
     }
 }

@@ -1,11 +1,9 @@
 //! The slot a run places its segment in: the constraint frame C of the placement (x radial
 //! through the acting tips' midpoint, y thrust, z = x × y; DESIGN §2) from the run's scenario
 //! copy, so the figures name and project their axes in C at any `robot.q0_rad`, not in W.
-use crate::dynamics::{kinematics, DynData};
-use crate::model::RobotModel;
-use crate::scene::{constraint_frame, Layout};
+use crate::scene::constraint_frame;
 use crate::Real;
-use nalgebra::{Matrix3, Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::{Matrix3, Vector3};
 use std::path::Path;
 
 /// The orientation of C in W and the segment's start position, of one run.
@@ -46,41 +44,11 @@ pub fn slot_name(angle_deg: Real) -> String {
 /// The slot of the run in `dir`, from `DIR/scenario.toml` (the model's forward kinematics
 /// at the start state, the scene's layout, C from the tips that can act, as the sim does).
 pub fn slot_of_run(dir: &Path) -> anyhow::Result<Slot> {
-    let path = dir.join("scenario.toml");
-    let input = |m: String| anyhow::Error::from(crate::error::Error::Input(m));
-    if !path.is_file() {
-        return Err(input(format!(
-            "{}: missing: the run's scenario copy (the figures take the slot's frame C from it)",
-            path.display()
-        )));
-    }
-    let sc = crate::scenario::load_scenario(&path, &[]).map_err(|e| input(e.to_string()))?;
-    let urdf = crate::sim::setup::resolve_urdf(&sc, &path);
-    let model = RobotModel::from_file(&urdf).map_err(|e| input(e.to_string()))?;
-    let frame = model
-        .frame_id(&sc.robot.segment_link)
-        .map_err(|e| input(format!("{}: robot.segment_link: {e}", path.display())))?;
-    let mut q = vec![sc.robot.q0_rad];
-    q.extend_from_slice(&sc.robot.q_start);
-    if q.len() != model.nq() {
-        return Err(input(format!(
-            "{}: robot.q_start has {} values for the {} joints after q0",
-            path.display(),
-            sc.robot.q_start.len(),
-            model.nq().saturating_sub(1)
-        )));
-    }
-    let mut data = DynData::new(&model);
-    kinematics::forward_kinematics(&model, &mut data, &q);
-    let x = kinematics::frame_pose(&model, &data, frame);
-    let X_WT0 = crate::model::Iso::from_parts(
-        Translation3::from(x.pos),
-        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x.rot)),
-    );
-    let layout = Layout::new(&sc, &X_WT0);
-    let tips: Vec<Vector3<Real>> = layout.acting().map(|c| c.p0_W).collect();
-    let (_, R_WC) = constraint_frame(&tips, &x.pos);
-    Ok(Slot { R_WC, p_WT0: x.pos })
+    let start = crate::sim::RunStart::of(dir)?;
+    let p = start.X_WT0.translation.vector;
+    let tips: Vec<Vector3<Real>> = start.layout.acting().map(|c| c.p0_W).collect();
+    let (_, R_WC) = constraint_frame(&tips, &p);
+    Ok(Slot { R_WC, p_WT0: p })
 }
 
 /// Without a scenario copy (a run from before it was written): C radial through the

@@ -32,14 +32,14 @@ pub use snapshot::Snapshot;
 
 pub use mesh::{box_mesh, cylinder_mesh, sector_mesh, sphere_mesh, LinkShape, Mesh};
 
-use crate::dynamics::{kinematics, DynData, Xform};
+use crate::dynamics::DynData;
 use crate::error::Error;
 use crate::model::{Iso, RobotModel};
 use crate::report::criteria;
-use crate::scene::{Layout, RingGeometry, Sector};
+use crate::scene::{RingGeometry, Sector};
 use crate::trace::{Mode, Trace};
 use crate::Real;
-use nalgebra::{Rotation3, Translation3, UnitQuaternion, Vector3};
+use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
 type V3 = Vector3<Real>;
@@ -57,13 +57,6 @@ pub const HAS_RERUN: bool = cfg!(feature = "rerun");
 
 fn input(msg: String) -> anyhow::Error {
     Error::Input(msg).into()
-}
-
-pub(crate) fn iso(x: &Xform) -> Iso {
-    Iso::from_parts(
-        Translation3::from(x.pos),
-        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x.rot)),
-    )
 }
 
 /// The run directories under `dir`: `dir` itself when it holds a `trace.csv` (a `run`), or
@@ -162,36 +155,15 @@ impl Replay {
     /// As [`Self::load`], the trace thinned to about `max_rows` rows (for stills: memory
     /// bounded by the figure, not by the trace).
     pub fn load_at_most(label: &str, dir: &Path, max_rows: usize) -> anyhow::Result<Replay> {
-        let sc_path = dir.join("scenario.toml");
-        if !sc_path.is_file() {
-            return Err(input(format!(
-                "{}: missing: the run's scenario copy, written by `erector run`/`compare` since the replay was added; run the scenario again with --out {}",
-                sc_path.display(),
-                dir.display()
-            )));
-        }
-        let sc = crate::scenario::load_scenario(&sc_path, &[]).map_err(|e| input(e.to_string()))?;
-        let urdf = crate::sim::setup::resolve_urdf(&sc, &sc_path);
-        let model = RobotModel::from_file(&urdf).map_err(|e| input(e.to_string()))?;
-        let segment_frame = model
-            .frame_id(&sc.robot.segment_link)
-            .map_err(|e| input(format!("{}: robot.segment_link: {e}", sc_path.display())))?;
-        // the segment's start pose from the model's forward kinematics at the start state
-        let mut q = vec![sc.robot.q0_rad];
-        q.extend_from_slice(&sc.robot.q_start);
-        if q.len() != model.nq() {
-            return Err(input(format!(
-                "{}: robot.q_start has {} values for the {} joints after q0 of {}",
-                sc_path.display(),
-                sc.robot.q_start.len(),
-                model.nq().saturating_sub(1),
-                urdf.display()
-            )));
-        }
-        let mut data = DynData::new(&model);
-        kinematics::forward_kinematics(&model, &mut data, &q);
-        let X_WT0 = iso(&kinematics::frame_pose(&model, &data, segment_frame));
-        let layout = Layout::new(&sc, &X_WT0);
+        let crate::sim::RunStart {
+            sc,
+            sc_path,
+            model,
+            segment_frame,
+            X_WT0,
+            layout,
+            ..
+        } = crate::sim::RunStart::of(dir)?;
         let trace = Trace::read_at_most(&dir.join("trace.csv"), max_rows)?;
         let n_tips = trace.n_tips();
         if n_tips != layout.acting().count() || trace.schema.joints.len() != model.nq() {

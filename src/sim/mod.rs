@@ -2,9 +2,11 @@
 //! sensor sample, controller update, apply command, trace push).
 pub mod fixtures;
 pub mod run;
+pub mod run_start;
 pub mod setup;
 mod stages;
 
+pub use run_start::RunStart;
 pub use setup::{build, Built, SetupError};
 
 use std::sync::atomic::{AtomicUsize, Ordering};
