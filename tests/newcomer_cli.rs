@@ -153,3 +153,29 @@ fn the_verdict_is_coloured_on_a_terminal_unless_no_color() {
         "{plain:?}"
     );
 }
+
+/// `compare`'s line prints times as numbers or `never`, not Rust's `Some(8.0)` / `None`, and
+/// a failing mode makes it exit 1 naming the mode.
+#[test]
+fn compare_prints_plain_times_and_exits_1_on_a_failing_mode() {
+    let tmp = common::fresh_tmp("newcomer_cli", "compare");
+    let o = erector(&[
+        "compare",
+        "scenarios/paper.toml",
+        "--set",
+        "sim.t_end_s=0.3",
+        "--force",
+        "--out",
+        tmp.to_str().unwrap(),
+    ]);
+    assert_eq!(o.status.code(), Some(1));
+    let out = String::from_utf8_lossy(&o.stdout);
+    assert!(out.contains("ring contact never vs never"), "{out}");
+    assert!(!out.contains("Some(") && !out.contains("None"), "{out}");
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("engine:") && err.contains("analytic:"),
+        "{err}"
+    );
+    let _ = std::fs::remove_dir_all(&tmp);
+}
