@@ -86,8 +86,8 @@ pub fn load_sweep(path: &Path) -> Result<SweepFile, SweepError> {
     let text =
         std::fs::read_to_string(path).map_err(|x| e(format!("cannot read the file: {x}")))?;
     if !text
-        .lines()
-        .any(|l| l.trim_start().starts_with("[[param]]"))
+        .parse::<toml::Table>()
+        .is_ok_and(|t| t.contains_key("param"))
     {
         return Err(e(
             "no [[param]]: this is not a sweep file (a scenario runs with `erector run FILE`; \
@@ -102,6 +102,17 @@ pub fn load_sweep(path: &Path) -> Result<SweepFile, SweepError> {
     })?;
     expand(&s).map_err(e)?;
     Ok(s)
+}
+
+/// Whether a TOML text is a sweep file: it parses and has a top-level `param` (in any TOML
+/// spelling: `[[param]]`, `[[ param ]]`, an inline array) or a key only sweeps have. A text
+/// that does not parse is not one (the scenario loader then names the syntax error).
+pub fn is_sweep_text(text: &str) -> bool {
+    text.parse::<toml::Table>().is_ok_and(|t| {
+        ["param", "runs_per_point", "samples", "common_seeds", "set"]
+            .iter()
+            .any(|k| t.contains_key(*k))
+    })
 }
 
 /// Grid (cartesian product of lists and ranges) times a Latin hypercube over the random

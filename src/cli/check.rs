@@ -19,19 +19,9 @@ pub fn run(a: CheckArgs) -> anyhow::Result<()> {
     let path = &a.scenario;
     let text = std::fs::read_to_string(path)
         .map_err(|e| Error::Input(format!("{}: cannot read the file: {e}", path.display())))?;
-    // a sweep file: its [[param]], or a key only sweeps have (a sweep without parameters
-    // is then refused as one, not read as a scenario inheriting its base)
-    let sweep_key = |l: &str| {
-        let t = l.trim_start();
-        t.starts_with("[[param]]")
-            || ["runs_per_point", "samples", "common_seeds", "set"]
-                .iter()
-                .any(|k| {
-                    t.strip_prefix(k)
-                        .is_some_and(|r| r.trim_start().starts_with('='))
-                })
-    };
-    if text.lines().any(sweep_key) {
+    // a sweep file: its `param` or a key only sweeps have (a sweep without parameters is
+    // then refused as one, not read as a scenario inheriting its base)
+    if batch::sweep::is_sweep_text(&text) {
         let (sw, pts, urdf, jobs) = batch::sweep::jobs(path, &a.sets)?;
         for j in &jobs {
             sim::build(&j.scenario, &urdf)

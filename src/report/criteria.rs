@@ -14,13 +14,20 @@ pub const FACE_GAP_MAX_M: Real = 0.01;
 pub const INPLANE_MAX_M: Real = 0.01;
 /// Force tracking in the hold: RMS of the true C.y force's error from `f_d`, as a fraction
 /// of `|f_d|`. Not in the paper (its Fig. 11 shows the force settled at 500 N); 5% is the
-/// band issue 16 asks of a sensorless estimate, and the paper run holds it within 1e-6.
+/// band issue 16 asks of a sensorless estimate; the paper run holds it within 1e-4 N RMS.
 pub const FORCE_RMS_MAX_FRACTION: Real = 0.05;
-/// The hold the force is judged over: the second half of the time from flush (`t_aligned`)
-/// to the end, so that it judges the settled force, not the ring impact's transient (with
-/// the ring met flush it lasts about 3 s: 120 N RMS from 8 to 11 s at `ring.rot_x_rad = 0`).
-pub fn hold_start(t_aligned: Real, t_end: Real) -> Real {
-    0.5 * (t_aligned + t_end)
+/// The hold the force is judged over starts this long after the face first came flush (s):
+/// the settled force, not the ring impact's transient (with the ring met flush it lasts
+/// about 4 s: at `ring.rot_x_rad = 0`, flush at 8.0 s, 120 N RMS from 8 to 11 s, 31 N from
+/// 11 to 12 s, 2.9 N from 12 to 15 s). A fixed delay, so that the verdict does not move with
+/// `sim.t_end_s`.
+pub const HOLD_SETTLE_S: Real = 4.0;
+/// A hold shorter than this is not judged (s).
+pub const HOLD_MIN_S: Real = 1.0;
+
+/// When the judged hold starts, for a flush at `t_aligned`.
+pub fn hold_start(t_aligned: Real) -> Real {
+    t_aligned + HOLD_SETTLE_S
 }
 
 /// The criteria's names, in the order [`judge`] lists them.
@@ -105,24 +112,14 @@ pub struct Judged {
     pub force_push_rms_error_n: Option<Real>,
     pub t_cylinder_contact_s: Option<Real>,
     pub f_d_n: Real,
+    pub t_end_s: Real,
 }
 
 /// Every criterion of a run, in a fixed order; the run passes when all pass.
 pub fn judge(j: &Judged) -> Vec<Criterion> {
     let why = j.stop_reason.clone().unwrap_or_default();
     let force_limit = FORCE_RMS_MAX_FRACTION * j.f_d_n.abs();
-    let force_note = match j.t_aligned_s {
-        None => "N, RMS of the true C.y force's error from f_d in the hold: the face never came \
-                 flush"
-            .to_string(),
-        Some(t) if j.force_rms_error_n.is_none() => format!(
-            "N, RMS of the true C.y force's error from f_d in the hold: the run ended at the \
-             flush ({t:.3} s)"
-        ),
-        Some(_) => "N, RMS of the true C.y force's error from f_d over the second half of the \
-                    time from flush to the end, limit 5% of f_d"
-            .to_string(),
-    };
+    let hold = hold_criterion(j, force_limit);
     vec![
         Criterion::yes(
             "complete",
@@ -171,14 +168,35 @@ pub fn judge(j: &Judged) -> Vec<Criterion> {
                 Some(t) => format!("ring lost at {t:.3} s (force under 1 N for 0.1 s)"),
             },
         ),
-        Criterion::below(
-            "force_y_hold_rms_error_n",
-            j.force_rms_error_n,
-            force_limit,
-            &force_note,
-        ),
+        hold,
         push_criterion(j, force_limit),
     ]
+}
+
+/// Force tracking in the hold: from `HOLD_SETTLE_S` after flush to the end; fails when the
+/// face never came flush, not judged when the run ends within `HOLD_SETTLE_S + HOLD_MIN_S`
+/// of the flush.
+fn hold_criterion(j: &Judged, limit: Real) -> Criterion {
+    let name = "force_y_hold_rms_error_n";
+    let what = "N, RMS of the true C.y force's error from f_d";
+    match (j.t_aligned_s, j.force_rms_error_n) {
+        (None, _) => Criterion::below(name, None, limit, &format!("{what}: the face never came flush")),
+        (Some(t), _) if j.t_end_s < hold_start(t) + HOLD_MIN_S => Criterion::yes(
+            name,
+            true,
+            None,
+            format!(
+                "not judged: the run ended {:.1} s after the flush ({t:.3} s), the hold is judged from {HOLD_SETTLE_S} s after it for at least {HOLD_MIN_S} s",
+                j.t_end_s - t
+            ),
+        ),
+        (Some(_), v) => Criterion::below(
+            name,
+            v,
+            limit,
+            &format!("{what} from {HOLD_SETTLE_S} s after flush to the end, limit 5% of f_d"),
+        ),
+    }
 }
 
 /// Force tracking while the cylinders push the segment towards the ring: judged when that

@@ -49,7 +49,6 @@ pub struct Metrics {
     /// The hold's force tracking (true C.y force − f_d).
     pub force_hold: ErrAcc,
     pub force_push: ErrAcc,
-    t_end: Real,
 }
 
 /// Sum of squares and largest magnitude of an error.
@@ -125,7 +124,6 @@ pub struct Sample<'a> {
 
 impl Metrics {
     pub fn push(&mut self, s: &Sample) {
-        self.t_end = s.t_end;
         if self.t_cyl.is_none() && s.tip_force_n > 1.0 {
             self.t_cyl = Some(s.t);
         }
@@ -232,13 +230,13 @@ impl Metrics {
     }
 
     /// Whether `t` (a sample already pushed) is in the push or the hold window (the hold:
-    /// the second half of the time from flush to the end, once the ring impact's force
-    /// transient has settled; with the ring met flush that transient lasts about 3 s).
+    /// from [`criteria::HOLD_SETTLE_S`] after flush, once the ring impact's force transient
+    /// has settled).
     fn windows(&self, t: Real) -> (bool, bool) {
         let pushing = self.t_cyl.is_some_and(|tc| t >= tc + 1.0) && self.t_ring.is_none();
         let holding = self
             .t_aligned
-            .is_some_and(|ta| t >= criteria::hold_start(ta, self.t_end));
+            .is_some_and(|ta| t >= criteria::hold_start(ta));
         (pushing, holding)
     }
 

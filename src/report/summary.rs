@@ -86,7 +86,7 @@ pub struct Summary {
     /// What the controller used against the truth while in contact ([`sensing`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensing: Option<sensing::SensingSummary>,
-    /// Force tracking in the hold (its second half after flush): RMS and largest |true C.y force −
+    /// Force tracking in the hold (from 4 s after flush): RMS and largest |true C.y force −
     /// f_d| (N), the true force the erector transmits (not the sensor's reading).
     #[serde(default)]
     pub force_y_hold_rms_error_n: Option<Real>,
@@ -142,6 +142,7 @@ impl Summary {
             force_push_rms_error_n: m.force_push.rms(),
             t_cylinder_contact_s: m.t_cyl,
             f_d_n: info.f_d_n,
+            t_end_s: info.t_end_s,
         });
         Summary {
             scenario: info.scenario,

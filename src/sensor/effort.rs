@@ -26,13 +26,9 @@ impl EffortSensors {
     pub fn new(cfg: &Actuators, limits: &[Real], seed: u64) -> EffortSensors {
         // streams of their own: the other sensors' draws do not move with these keys
         let mut draw = ChaCha8Rng::seed_from_u64(seed ^ 0x4143_5455_4154_4f52);
-        let mut pm = |a: Real| {
-            if a > 0.0 {
-                draw.random_range(-a..=a)
-            } else {
-                0.0
-            }
-        };
+        // every draw taken whatever the fractions, so that turning one key on leaves the
+        // other keys' draws as they were
+        let mut pm = |a: Real| a * draw.random_range(-1.0..=1.0);
         let mut offset = Vec::new();
         let (mut ct, mut cm, mut vs) = (Vec::new(), Vec::new(), Vec::new());
         for &l in limits {
