@@ -14,7 +14,7 @@ pub const FACE_GAP_MAX_M: Real = 0.01;
 pub const INPLANE_MAX_M: Real = 0.01;
 /// Force tracking in the hold: RMS of the true C.y force's error from `f_d`, as a fraction
 /// of `|f_d|`. Not in the paper (its Fig. 11 shows the force settled at 500 N); 5% is the
-/// band issue 16 asks of a sensorless estimate; the paper run holds it within 1e-4 N RMS.
+/// band issue 16 asks of a sensorless estimate; the paper run holds it within 0.02 N RMS.
 pub const FORCE_RMS_MAX_FRACTION: Real = 0.05;
 /// The hold the force is judged over starts this long after the face first came flush (s):
 /// the settled force, not the ring impact's transient (with the ring met flush it lasts
