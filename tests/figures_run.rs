@@ -157,17 +157,7 @@ fn stills_headline_names_the_slot_once_per_word() {
 fn stills_curves_keep_a_one_sample_spike() {
     let d = fresh_tmp("figures_run", "spike");
     paper_run_9s(&d, &[]);
-    let p = d.join("trace.csv");
-    let text = std::fs::read_to_string(&p).unwrap();
-    let mut lines: Vec<String> = text.lines().map(String::from).collect();
-    let col = lines[0]
-        .split(',')
-        .position(|h| h == "sensor_C_fy_n")
-        .unwrap();
-    let mut f: Vec<String> = lines[4001].split(',').map(String::from).collect();
-    f[col] = "99999".into();
-    lines[4001] = f.join(",");
-    std::fs::write(&p, lines.join("\n") + "\n").unwrap();
+    common::set_trace_cell(&d.join("trace.csv"), 4001, "sensor_C_fy_n", "99999");
     let r = Replay::load_at_most("engine", &d, 20_000).unwrap();
     let c = stills::curve_columns(&r).unwrap();
     let peak = c["sensor_C_fy_n"].iter().cloned().fold(f64::MIN, f64::max);

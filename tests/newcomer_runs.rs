@@ -232,16 +232,7 @@ fn figure_decimation_keeps_a_one_sample_spike() {
     let d = fresh_tmp("newcomer_runs", "spike");
     paper_run_9s(&d, &[]);
     let p = d.join("trace.csv");
-    let text = std::fs::read_to_string(&p).unwrap();
-    let mut lines: Vec<String> = text.lines().map(String::from).collect();
-    let col = lines[0]
-        .split(',')
-        .position(|h| h == "true_C_fy_n")
-        .unwrap();
-    let mut f: Vec<String> = lines[5003].split(',').map(String::from).collect();
-    f[col] = "-77777".into();
-    lines[5003] = f.join(",");
-    std::fs::write(&p, lines.join("\n") + "\n").unwrap();
+    common::set_trace_cell(&p, 5003, "true_C_fy_n", "-77777");
     let c = erector::figures::plot::read_columns(&p, &["t_s", "true_C_fy_n"], 500, None).unwrap();
     assert!(c["t_s"].len() <= 1000);
     let low = c["true_C_fy_n"].iter().cloned().fold(f64::MAX, f64::min);

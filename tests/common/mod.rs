@@ -90,3 +90,15 @@ pub fn s(p: &Path) -> &str {
 pub fn read(p: &Path) -> Vec<u8> {
     std::fs::read(p).unwrap_or_else(|e| panic!("{}: {e}", p.display()))
 }
+
+/// Sets one cell of a trace file: data row `row` (1-based after the header), column `name`.
+#[allow(dead_code)]
+pub fn set_trace_cell(p: &Path, row: usize, name: &str, value: &str) {
+    let text = std::fs::read_to_string(p).unwrap();
+    let mut lines: Vec<String> = text.lines().map(String::from).collect();
+    let col = lines[0].split(',').position(|h| h == name).unwrap();
+    let mut f: Vec<String> = lines[row].split(',').map(String::from).collect();
+    f[col] = value.into();
+    lines[row] = f.join(",");
+    std::fs::write(p, lines.join("\n") + "\n").unwrap();
+}
