@@ -16,3 +16,20 @@ for model in ["paper", "nominal"]:
             f = lambda v: "-" if v is None else f"{v:.1f}"
             failed = ", ".join(c["name"] for c in s["criteria"] if not c["pass"]) or "-"
             print(f"| {model} | {k} | {src} | {s['pass']} | {failed} | {f(s['force_y_push_rms_error_n'])} | {f(s['force_y_hold_rms_error_n'])} | {s['inplane_error_final_m']*1e3:.2f} | {e['fy_n']['rms']:.1f} | {e['tx_nm']['rms']:.1f} | {ft:.1f} |")
+
+print()
+print("| tips' stiffness (N/m) | laws close on | pass | failed criteria | push RMS (N) | hold RMS (N) | in-plane (mm) |")
+print("|---|---|---|---|---|---|---|")
+for st in ["1e5", "3e5", "1e6", "2e7"]:
+    for src in ["ft", "observer"]:
+        s = load(f"stiff_{src}_{st}")
+        f = lambda v: "-" if v is None else f"{v:.1f}"
+        failed = ", ".join(c["name"] for c in s["criteria"] if not c["pass"]) or "-"
+        print(f"| {st} | {src} | {s['pass']} | {failed} | {f(s['force_y_push_rms_error_n'])} | {f(s['force_y_hold_rms_error_n'])} | {s['inplane_error_final_m']*1e3:.2f} |")
+print()
+print("| Monte Carlo, 50 runs, tips 3e5 N/m | passed | failed per criterion | in-plane max (mm) |")
+print("|---|---|---|---|")
+for src in ["ft", "observer"]:
+    s = json.load(open(os.path.join(os.path.dirname(__file__), f"mc_{src}_3e5", "summary.json")))
+    fails = ", ".join(f"{k} {v['failed']}" for k, v in s["criteria"].items() if v["failed"]) or "-"
+    print(f"| {src} | {s['passed']} | {fails} | {s['metrics']['inplane_error_final_m']['max']*1e3:.1f} |")
