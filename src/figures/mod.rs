@@ -63,6 +63,7 @@ pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
         "fig10_orientation".into(),
         "fig11_sensor".into(),
         sensing::sensing_figure(dir, &c)?,
+        sensing::sensorless_figure(dir, &c)?,
     ])
 }
 

@@ -4,8 +4,10 @@ use super::plot::{figure, series, Panel};
 use std::collections::HashMap;
 use std::path::Path;
 
-/// The trace columns Fig. 13 draws (read with the run's other figures, in one pass).
-pub const COLUMNS: [&str; 13] = [
+/// The trace columns Fig. 13 and 14 draw (read with the run's other figures, in one pass).
+pub const COLUMNS: [&str; 15] = [
+    "est_C_fy_n",
+    "est_C_tx_nm",
     "true_C_fx_n",
     "true_C_fy_n",
     "true_C_tx_nm",
@@ -72,4 +74,40 @@ pub fn sensing_figure(dir: &Path, c: &HashMap<String, Vec<f64>>) -> anyhow::Resu
         ],
     )?;
     Ok("fig13_sensing".into())
+}
+
+/// `fig14_sensorless` (issue 16): the true C.y force and τx, the reading the laws use (the
+/// compensated F/T, or the estimate with `force_source = "observer"`) and the momentum
+/// observer's estimate.
+pub fn sensorless_figure(dir: &Path, c: &HashMap<String, Vec<f64>>) -> anyhow::Result<String> {
+    let panel = |title: &str, unit: &str, s| Panel {
+        title: title.into(),
+        x_label: "time (s)".into(),
+        y_label: unit.into(),
+        series: s,
+    };
+    let three = |truth: &str, reading: &str, est: &str| {
+        vec![
+            series(c, "t_s", truth, "true contact", 1.0, 0.0),
+            series(c, "t_s", reading, "the laws' reading", 1.0, 0.0),
+            series(c, "t_s", est, "momentum observer", 1.0, 0.0),
+        ]
+    };
+    figure(
+        &dir.join("fig14_sensorless"),
+        "Fig. 14: the contact wrench without a force sensor (C, about the control point)",
+        &[
+            panel(
+                "force along C.y (thrust)",
+                "C.y force (N)",
+                three("true_C_fy_n", "sensor_C_fy_n", "est_C_fy_n"),
+            ),
+            panel(
+                "torque about C.x",
+                "torque about C.x (N m)",
+                three("true_C_tx_nm", "sensor_C_tx_nm", "est_C_tx_nm"),
+            ),
+        ],
+    )?;
+    Ok("fig14_sensorless".into())
 }
