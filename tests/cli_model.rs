@@ -57,3 +57,26 @@ fn bad_urdf_and_bad_q_exit_2_with_one_line() {
     let out = erector(&["model", "check", "models/erector.urdf"]);
     assert!(out.status.success());
 }
+
+/// Issue 17: a robot without a `segment` link is inspected at its last link, said on
+/// stderr; the condition number is a number, or the string "inf" for fewer than six joints
+/// (it was `null`, which reads as "not computed").
+#[test]
+fn inspect_without_a_segment_frame_and_condition_number_always() {
+    let o = erector(&["model", "inspect", "tests/urdf/two_link.urdf", "--json"]);
+    assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
+    let err = String::from_utf8_lossy(&o.stderr);
+    assert!(
+        err.contains("no link 'segment'") && err.contains("'tip'"),
+        "{err}"
+    );
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert_eq!(j["frame"], "tip");
+    assert_eq!(j["condition_number"], "inf");
+    let o = erector(&["model", "inspect", "models/erector.urdf", "--json"]);
+    let j: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+    assert!(j["condition_number"]
+        .as_f64()
+        .is_some_and(|c| c.is_finite() && c >= 1.0));
+    assert!(o.stderr.is_empty());
+}

@@ -33,9 +33,10 @@ pub struct InspectArgs {
     /// Joint velocities, comma separated (default all zero).
     #[arg(long, allow_hyphen_values = true)]
     pub qd: Option<String>,
-    /// The frame (URDF link) of the Jacobian and pose.
-    #[arg(long, default_value = "segment")]
-    pub frame: String,
+    /// The frame (URDF link) of the Jacobian and pose (default `segment` if the robot has
+    /// one, else its last link, said on stderr).
+    #[arg(long)]
+    pub frame: Option<String>,
     /// Print JSON instead of text.
     #[arg(long)]
     pub json: bool,
@@ -64,6 +65,9 @@ struct Inspect {
     segment_pose: Pose,
     /// Condition number of the 6x6 block of the Jacobian over the joints after the first
     /// (q1..q6 of the erector: q0 is fixed during a placement).
+    /// A number, or the string `"inf"` (fewer than six joints, or a singular block): JSON has
+    /// no infinity, and `null` read as "not computed".
+    #[serde(serialize_with = "finite_or_inf")]
     condition_number: f64,
 }
 
@@ -94,6 +98,14 @@ fn vector(arg: &Option<String>, n: usize, what: &str, file: &PathBuf) -> anyhow:
             }
             Ok(v)
         }
+    }
+}
+
+fn finite_or_inf<S: serde::Serializer>(v: &f64, s: S) -> Result<S::Ok, S::Error> {
+    if v.is_finite() {
+        s.serialize_f64(*v)
+    } else {
+        s.serialize_str("inf")
     }
 }
 
@@ -128,7 +140,19 @@ pub fn run(cmd: ModelCmd) -> anyhow::Result<()> {
             let n = m.nq();
             let q = vector(&a.q, n, "q", &a.urdf)?;
             let qd = vector(&a.qd, n, "qd", &a.urdf)?;
-            let frame = m.frame_id(&a.frame).map_err(|e| {
+            let name = match &a.frame {
+                Some(f) => f.clone(),
+                None if m.frame_id("segment").is_ok() => "segment".into(),
+                None => {
+                    let last = m.frames.last().map(|f| f.name.clone()).unwrap_or_default();
+                    eprintln!(
+                        "{}: no link 'segment': the frame is the last link, '{last}' (--frame to choose)",
+                        a.urdf.display()
+                    );
+                    last
+                }
+            };
+            let frame = m.frame_id(&name).map_err(|e| {
                 let names: Vec<&str> = m.frames.iter().map(|f| f.name.as_str()).collect();
                 Error::Input(format!(
                     "{}: --frame: {} (its links: {})",
@@ -169,7 +193,7 @@ pub fn run(cmd: ModelCmd) -> anyhow::Result<()> {
                 coriolis: c,
                 gravity: g,
                 friction: f,
-                frame: a.frame.clone(),
+                frame: name.clone(),
                 jacobian: rows(&j),
                 jdot_qdot: jd.iter().copied().collect(),
                 segment_pose: Pose {
