@@ -106,3 +106,38 @@ fn switching_one_error_source_off_keeps_the_other_factors() {
         assert!(y[2..].iter().all(|f| *f == 1.0));
     }
 }
+
+/// Issue 17: links of zero or semidefinite inertia on fixed joints load once merged into a
+/// body that moves (as Pinocchio and the URDF tools load them), and the merged body is the
+/// parallel-axis sum (closed form); a moving body that is only a thin rod is refused,
+/// naming the link.
+#[test]
+fn semidefinite_links_merge_into_positive_definite_bodies() {
+    let m = RobotModel::from_file(format!("{DIR}/fixed_frames.urdf")).unwrap();
+    let plain = RobotModel::from_file(format!("{DIR}/two_link.urdf")).unwrap();
+    // link1 + rod at its COM (0.4, 0, 0): mass 3.5, COM unchanged, I_yy + 1.2e-4
+    let b1 = &m.bodies[1];
+    assert!((b1.mass - 3.5).abs() < 1e-12);
+    assert!((b1.com - plain.bodies[1].com).norm() < 1e-12);
+    let d1 = b1.inertia - plain.bodies[1].inertia;
+    assert!((d1[(1, 1)] - 1.2e-4).abs() < 1e-15 && (d1[(2, 2)] - 1.2e-4).abs() < 1e-15);
+    assert!(d1[(0, 0)].abs() < 1e-15);
+    // link2 (2 kg at x = 0.3) + 0.1 kg point at x = 0.2: COM (0.6 + 0.02) / 2.1 along x,
+    // I about the new COM gains m1 d1² + m2 d2² about y and z
+    let b2 = &m.bodies[2];
+    let c = (2.0 * 0.3 + 0.1 * 0.2) / 2.1;
+    assert!((b2.mass - 2.1).abs() < 1e-12 && (b2.com.x - c).abs() < 1e-12);
+    let extra = 2.0 * (0.3 - c).powi(2) + 0.1 * (0.2 - c).powi(2);
+    let d2 = b2.inertia - plain.bodies[2].inertia;
+    assert!((d2[(1, 1)] - extra).abs() < 1e-12, "{d2}");
+    assert!(
+        (d2[(2, 2)] - extra).abs() < 1e-12 && d2[(0, 0)].abs() < 1e-12,
+        "{d2}"
+    );
+    let e = RobotModel::from_file(format!("{DIR}/bad_rod_moving.urdf")).unwrap_err();
+    let msg = e.to_string();
+    assert!(
+        msg.contains("link2") && msg.contains("not positive definite"),
+        "{msg}"
+    );
+}

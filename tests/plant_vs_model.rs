@@ -335,3 +335,34 @@ fn limit_active_set_leaves_the_paper_trace_byte_identical() {
     assert!(bytes[0].len() > 1_000_000);
     assert!(bytes[0] == bytes[1], "traces differ");
 }
+
+/// Issue 17: the robot whose fixed links carry zero and semidefinite inertias
+/// (`tests/urdf/fixed_frames.urdf`) loads into the engine through our loader, and the
+/// engine's q̈ from rest equals D⁻¹(τ − φ) of the model (same 5e-5 as above).
+#[test]
+fn engine_loads_semidefinite_fixed_links_and_matches_the_model() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/urdf/fixed_frames.urdf");
+    let m = RobotModel::from_file(path).unwrap();
+    let mut d = DynData::new(&m);
+    let dt = 1e-3;
+    for (q, tau) in [([0.3, -0.5], [4.0, -2.0]), ([-1.0, 1.2], [-3.0, 5.0])] {
+        let mut plant = Plant::new(&m, true, &[], dt);
+        plant.set_damping(&[0.0; 2]);
+        plant.set_state(&q, &[0.0; 2]);
+        plant.set_torques(&tau);
+        plant.step();
+        let qdd: Vec<f64> = plant.qd().iter().map(|v| v / dt).collect();
+        let dm = crba(&m, &mut d, &q).clone();
+        let mut phi = vec![0.0; 2];
+        dynamics::gravity(&m, &mut d, &q, &mut phi);
+        let want = dm
+            .lu()
+            .solve(&DVector::from_iterator(2, (0..2).map(|k| tau[k] - phi[k])))
+            .unwrap();
+        let err = (DVector::from_vec(qdd.clone()) - &want).abs().max() / want.abs().max();
+        assert!(
+            err < 5e-5,
+            "relative error {err}: engine {qdd:?}, model {want}"
+        );
+    }
+}

@@ -251,6 +251,12 @@ impl RobotModel {
                     joint: j.name.clone(),
                 }));
             }
+            // what moves must have a positive definite inertia once its fixed links merged
+            let merged: Vec<&str> = (0..nl)
+                .filter(|&l| link_body[l] == k + 1)
+                .map(|l| desc.links[l].name.as_str())
+                .collect();
+            urdf::check_inertia(&merged.join(" + "), &b.inertia).map_err(ModelError::new)?;
         }
         let frames = desc
             .links

@@ -31,11 +31,27 @@ pub fn principal_moments(i: &Matrix3<Real>) -> [Real; 3] {
 /// Checks that `inertia` is a physical rotational inertia: finite, positive definite, and
 /// satisfying the triangle inequality (relative slack 1e-9 for round-off).
 pub fn check_inertia(link: &str, inertia: &Matrix3<Real>) -> Result<(), UrdfIssue> {
+    check_inertia_with(link, inertia, false)
+}
+
+/// As [`check_inertia`]; `semidefinite` accepts zero principal moments (within 1e-12 of the
+/// largest): a link's own inertia (a point mass, a thin rod), which only has to be positive
+/// definite once merged into the body that moves (as Pinocchio and the URDF tools load it).
+pub fn check_inertia_with(
+    link: &str,
+    inertia: &Matrix3<Real>,
+    semidefinite: bool,
+) -> Result<(), UrdfIssue> {
     if inertia.iter().any(|v| !v.is_finite()) {
         return Err(UrdfIssue::NonFiniteInertia { link: link.into() });
     }
     let m = principal_moments(inertia);
-    if m[0] <= 0.0 {
+    let floor = if semidefinite {
+        -1e-12 * m[2].abs()
+    } else {
+        0.0
+    };
+    if m[0] < floor || (!semidefinite && m[0] <= 0.0) {
         return Err(UrdfIssue::InertiaNotPositive {
             link: link.into(),
             moments: m,
@@ -133,12 +149,9 @@ fn link_spec(l: &urdf_rs::Link) -> Result<LinkSpec, ModelError> {
     // <inertial><origin rpy>: the tensor is given in the rotated frame: I_L = R I R^T.
     let r = x_li.rotation.to_rotation_matrix();
     let inertia = r.matrix() * local * r.matrix().transpose();
-    if mass > 0.0 {
-        check_inertia(&l.name, &inertia).map_err(e)?;
-    } else if inertia.iter().any(|v| !v.is_finite() || *v != 0.0) {
-        // a massless link may carry no rotational inertia either
-        check_inertia(&l.name, &inertia).map_err(e)?;
-    }
+    // a link's own inertia may be semidefinite (a point-mass frame, a thin rod); the body it
+    // merges into is checked positive definite when it moves (`RobotModel::compile`)
+    check_inertia_with(&l.name, &inertia, true).map_err(e)?;
     let collision = l
         .collision
         .iter()
