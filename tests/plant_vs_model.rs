@@ -366,3 +366,74 @@ fn engine_loads_semidefinite_fixed_links_and_matches_the_model() {
         );
     }
 }
+
+/// Issue 17: a continuous joint about a tilted axis, a prismatic axis given as (1, 1, 0)
+/// and a revolute axis (0, 0, 2) (`tests/urdf/skew_axes.urdf`): the frame Jacobian equals
+/// the central finite difference of the forward kinematics (step 1e-6, 1e-7 absolute: the
+/// difference's truncation error is about 1e-12), and the engine's one-step q̈ from rest
+/// equals D⁻¹(τ − φ) (5e-5 as above).
+#[test]
+fn skew_axes_agree_with_finite_differences_and_the_engine() {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/urdf/skew_axes.urdf");
+    let m = RobotModel::from_file(path).unwrap();
+    let tcp = m.frame_id("tcp").unwrap();
+    let mut d = DynData::new(&m);
+    let q = [0.7, 0.12, -0.4];
+    let j = erector::dynamics::jacobian::frame_jacobian(&m, &mut d, &q, tcp).clone();
+    // the slide's q is metres along its unit axis, whatever length the URDF gave it
+    let slide = j.column(1).rows(0, 3).norm();
+    assert!((slide - 1.0).abs() < 1e-12, "prismatic column length {slide}");
+    let h = 1e-6;
+    for k in 0..3 {
+        let (mut qp, mut qm) = (q, q);
+        qp[k] += h;
+        qm[k] -= h;
+        kinematics::forward_kinematics(&m, &mut d, &qp);
+        let xp = kinematics::frame_pose(&m, &d, tcp);
+        kinematics::forward_kinematics(&m, &mut d, &qm);
+        let xm = kinematics::frame_pose(&m, &d, tcp);
+        let v = (xp.pos - xm.pos) / (2.0 * h);
+        // angular: the skew part of R+ R-ᵀ over 2h (sin θ ≈ θ; an axis-angle through acos
+        // of the trace loses 5e-5 of a 2e-6 rad angle to round-off)
+        let e = xp.rot * xm.rot.transpose();
+        let w = nalgebra::Vector3::new(
+            e[(2, 1)] - e[(1, 2)],
+            e[(0, 2)] - e[(2, 0)],
+            e[(1, 0)] - e[(0, 1)],
+        ) / (4.0 * h);
+        for r in 0..3 {
+            assert!(
+                (j[(r, k)] - v[r]).abs() < 1e-7,
+                "v[{r}] of joint {k}: {} vs {}",
+                j[(r, k)],
+                v[r]
+            );
+            assert!(
+                (j[(r + 3, k)] - w[r]).abs() < 1e-7,
+                "w[{r}] of joint {k}: {} vs {}",
+                j[(r + 3, k)],
+                w[r]
+            );
+        }
+    }
+    let dt = 1e-3;
+    let tau = [3.0, -20.0, 1.5];
+    let mut plant = Plant::new(&m, true, &[], dt);
+    plant.set_damping(&[0.0; 3]);
+    plant.set_state(&q, &[0.0; 3]);
+    plant.set_torques(&tau);
+    plant.step();
+    let qdd: Vec<f64> = plant.qd().iter().map(|v| v / dt).collect();
+    let dm = crba(&m, &mut d, &q).clone();
+    let mut phi = vec![0.0; 3];
+    dynamics::gravity(&m, &mut d, &q, &mut phi);
+    let want = dm
+        .lu()
+        .solve(&DVector::from_iterator(3, (0..3).map(|k| tau[k] - phi[k])))
+        .unwrap();
+    let err = (DVector::from_vec(qdd.clone()) - &want).abs().max() / want.abs().max();
+    assert!(
+        err < 5e-5,
+        "relative error {err}: engine {qdd:?}, model {want}"
+    );
+}
