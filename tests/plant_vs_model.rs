@@ -382,7 +382,10 @@ fn skew_axes_agree_with_finite_differences_and_the_engine() {
     let j = erector::dynamics::jacobian::frame_jacobian(&m, &mut d, &q, tcp).clone();
     // the slide's q is metres along its unit axis, whatever length the URDF gave it
     let slide = j.column(1).rows(0, 3).norm();
-    assert!((slide - 1.0).abs() < 1e-12, "prismatic column length {slide}");
+    assert!(
+        (slide - 1.0).abs() < 1e-12,
+        "prismatic column length {slide}"
+    );
     let h = 1e-6;
     for k in 0..3 {
         let (mut qp, mut qm) = (q, q);
