@@ -343,28 +343,34 @@ fn limit_active_set_leaves_the_paper_trace_byte_identical() {
 fn engine_loads_semidefinite_fixed_links_and_matches_the_model() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/urdf/fixed_frames.urdf");
     let m = RobotModel::from_file(path).unwrap();
-    let mut d = DynData::new(&m);
-    let dt = 1e-3;
     for (q, tau) in [([0.3, -0.5], [4.0, -2.0]), ([-1.0, 1.2], [-3.0, 5.0])] {
-        let mut plant = Plant::new(&m, true, &[], dt);
-        plant.set_damping(&[0.0; 2]);
-        plant.set_state(&q, &[0.0; 2]);
-        plant.set_torques(&tau);
-        plant.step();
-        let qdd: Vec<f64> = plant.qd().iter().map(|v| v / dt).collect();
-        let dm = crba(&m, &mut d, &q).clone();
-        let mut phi = vec![0.0; 2];
-        dynamics::gravity(&m, &mut d, &q, &mut phi);
-        let want = dm
-            .lu()
-            .solve(&DVector::from_iterator(2, (0..2).map(|k| tau[k] - phi[k])))
-            .unwrap();
-        let err = (DVector::from_vec(qdd.clone()) - &want).abs().max() / want.abs().max();
-        assert!(
-            err < 5e-5,
-            "relative error {err}: engine {qdd:?}, model {want}"
-        );
+        assert_engine_step_matches_model(&m, &q, &tau);
     }
+}
+
+/// The engine's q̈ over one step from rest at `q` with efforts `tau` (no joint locked, no
+/// damping) equals D⁻¹(τ − φ) of the model, relative 5e-5 (as above).
+fn assert_engine_step_matches_model(m: &RobotModel, q: &[f64], tau: &[f64]) {
+    let (n, dt) = (q.len(), 1e-3);
+    let mut d = DynData::new(m);
+    let mut plant = Plant::new(m, true, &[], dt);
+    plant.set_damping(&vec![0.0; n]);
+    plant.set_state(q, &vec![0.0; n]);
+    plant.set_torques(tau);
+    plant.step();
+    let qdd: Vec<f64> = plant.qd().iter().map(|v| v / dt).collect();
+    let dm = crba(m, &mut d, q).clone();
+    let mut phi = vec![0.0; n];
+    dynamics::gravity(m, &mut d, q, &mut phi);
+    let want = dm
+        .lu()
+        .solve(&DVector::from_iterator(n, (0..n).map(|k| tau[k] - phi[k])))
+        .unwrap();
+    let err = (DVector::from_vec(qdd.clone()) - &want).abs().max() / want.abs().max();
+    assert!(
+        err < 5e-5,
+        "relative error {err}: engine {qdd:?}, model {want}"
+    );
 }
 
 /// Issue 17: a continuous joint about a tilted axis, a prismatic axis given as (1, 1, 0)
@@ -419,24 +425,5 @@ fn skew_axes_agree_with_finite_differences_and_the_engine() {
             );
         }
     }
-    let dt = 1e-3;
-    let tau = [3.0, -20.0, 1.5];
-    let mut plant = Plant::new(&m, true, &[], dt);
-    plant.set_damping(&[0.0; 3]);
-    plant.set_state(&q, &[0.0; 3]);
-    plant.set_torques(&tau);
-    plant.step();
-    let qdd: Vec<f64> = plant.qd().iter().map(|v| v / dt).collect();
-    let dm = crba(&m, &mut d, &q).clone();
-    let mut phi = vec![0.0; 3];
-    dynamics::gravity(&m, &mut d, &q, &mut phi);
-    let want = dm
-        .lu()
-        .solve(&DVector::from_iterator(3, (0..3).map(|k| tau[k] - phi[k])))
-        .unwrap();
-    let err = (DVector::from_vec(qdd.clone()) - &want).abs().max() / want.abs().max();
-    assert!(
-        err < 5e-5,
-        "relative error {err}: engine {qdd:?}, model {want}"
-    );
+    assert_engine_step_matches_model(&m, &q, &[3.0, -20.0, 1.5]);
 }
