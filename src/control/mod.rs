@@ -58,6 +58,8 @@ struct Terms {
     D: Matrix6<Real>,
     jdqd: Vector6<Real>,
     bias: [Real; 6],
+    /// The model's joint friction at q̇ (viscous, the URDF damping), free joints.
+    fric: [Real; 6],
     p_T: V3,
     /// The control point F in W (T's origin, or the leading face's centre).
     p_F: V3,
@@ -182,7 +184,7 @@ impl Controller {
         let s_y = gain * self.select(sensed.F_C[1]);
         let (a_C, s) = self.laws(&terms, &sensed, p_C, &R_WC, s_y, hold_laws);
         let a_W = self.task_command(&a_C, &R_WC, &terms.twist);
-        let (damped, saturated) = self.linearize(&terms, &sensed, &a_W, &m.qd);
+        let (damped, saturated) = self.linearize(&terms, &sensed, &a_W);
         self.updates += 1;
         let F = &sensed.F_C;
         self.status = ControlStatus {
@@ -344,13 +346,7 @@ impl Controller {
     }
 
     /// Stage 7: eq. (13) and eq. (9); writes the efforts. Returns (damped, saturated).
-    fn linearize(
-        &mut self,
-        x: &Terms,
-        w: &Sensed,
-        a_W: &Vector6<Real>,
-        qd: &[Real],
-    ) -> (bool, bool) {
+    fn linearize(&mut self, x: &Terms, w: &Sensed, a_W: &Vector6<Real>) -> (bool, bool) {
         let c = &self.cfg;
         // the condition number from an SVD every 50th update: J changes little in 50 ms at
         // the placement's joint speeds (a few mrad/s), and one SVD costs half an update
@@ -361,10 +357,8 @@ impl Controller {
         let damped = self.cond > c.cond_max;
         let u =
             linearization::resolved_acceleration(&x.J, &(a_W - x.jdqd), damped, c.damping_lambda);
-        self.model.friction(qd, &mut self.fric);
         let F_W = Vector6::new(w.f_W.x, w.f_W.y, w.f_W.z, w.t_F.x, w.t_F.y, w.t_F.z);
-        let fric = std::array::from_fn(|k| self.fric[self.free[k]]);
-        let tau6 = linearization::joint_efforts(&x.D, &u, &x.J, &F_W, &x.bias, &fric);
+        let tau6 = linearization::joint_efforts(&x.D, &u, &x.J, &F_W, &x.bias, &x.fric);
         let mut saturated = false;
         self.tau.fill(0.0);
         for (k, t) in tau6.into_iter().enumerate() {

@@ -164,7 +164,6 @@ impl super::Controller {
     pub(super) fn observe(&mut self, m: &crate::sensor::Measurements, x: &super::Terms) {
         let s = &mut self.sensorless;
         crate::dynamics::gravity(&self.model, &mut self.data, &m.q, &mut s.g);
-        self.model.friction(&m.qd, &mut self.fric);
         let f = &self.free;
         let g = Vector6::from_fn(|k, _| s.g[f[k]]);
         let c_qd = Vector6::from_fn(|k, _| x.bias[k]) - g;
@@ -172,7 +171,7 @@ impl super::Controller {
         let tau = Vector6::from_fn(|k, _| {
             let j = f[k];
             let coulomb = s.coulomb[j] * (m.qd[j] / s.v_s).tanh();
-            m.efforts[j] - self.fric[j] - coulomb
+            m.efforts[j] - x.fric[k] - coulomb
         });
         s.est.obs.update(self.dt, &x.D, &c_qd, &g, &qd, &tau);
         s.last = s.est.estimate(m.t, &x.J);

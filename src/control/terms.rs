@@ -19,6 +19,8 @@ impl Controller {
         let J = Matrix6::from_fn(|r, k| self.data.jacobian[(r, f[k])]);
         let D = Matrix6::from_fn(|r, k| self.data.mass_matrix[(f[r], f[k])]);
         let bias = std::array::from_fn(|k| self.data.tau[f[k]]);
+        self.model.friction(qd, &mut self.fric);
+        let fric = std::array::from_fn(|k| self.fric[f[k]]);
         let x_wt = kinematics::frame_pose(&self.model, &self.data, seg);
         let x_ws = kinematics::frame_pose(&self.model, &self.data, self.setup.sensor_frame);
         let qd6 = Vector6::from_fn(|k, _| qd[f[k]]);
@@ -39,6 +41,7 @@ impl Controller {
             D,
             jdqd,
             bias,
+            fric,
             p_T: x_wt.pos,
             p_F: x_wt.pos + r,
             q_T: UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x_wt.rot)),
