@@ -47,28 +47,8 @@ pub struct Metrics {
     pub t_ring_lost: Option<Real>,
     ring_gone_since: Option<Real>,
     /// The hold's force tracking (true C.y force − f_d).
-    pub force_hold: ErrAcc,
-    pub force_push: ErrAcc,
-}
-
-/// Sum of squares and largest magnitude of an error.
-#[derive(Debug, Clone, Copy, Default)]
-pub struct ErrAcc {
-    pub n: usize,
-    pub sum_sq: Real,
-    pub max: Option<Real>,
-}
-
-impl ErrAcc {
-    fn push(&mut self, a: Real) {
-        self.n += 1;
-        self.sum_sq += a * a;
-        self.max = Some(self.max.map_or(a, |m| m.max(a)));
-    }
-    /// RMS, if any sample came.
-    pub fn rms(&self) -> Option<Real> {
-        (self.n > 0).then(|| (self.sum_sq / self.n as Real).sqrt())
-    }
+    pub force_hold: sensing::Acc,
+    pub force_push: sensing::Acc,
 }
 
 #[derive(Debug, Clone, Copy, Default)]
@@ -218,14 +198,13 @@ impl Metrics {
     /// `force_y_mean_n`) and in the hold ([`criteria::hold_start`] to the end), in contact or
     /// not (a segment bouncing off the tips is a force not tracked).
     pub fn push_force_tracking(&mut self, t: Real, true_fy: Real, f_d: Real) {
-        let e = (true_fy - f_d).abs();
-        let a = if e.is_finite() { e } else { Real::INFINITY };
+        let e = true_fy - f_d;
         let (pushing, holding) = self.windows(t);
         if pushing {
-            self.force_push.push(a);
+            self.force_push.push(e);
         }
         if holding {
-            self.force_hold.push(a);
+            self.force_hold.push(e);
         }
     }
 

@@ -48,15 +48,17 @@ pub struct SenseSample<'a> {
     pub est_err_C: &'a [Real; 6],
 }
 
+/// RMS and worst of an error, sample by sample (non-finite samples left out: a run whose
+/// truth goes non-finite stops unstable).
 #[derive(Debug, Clone, Copy, Default)]
-struct Acc {
+pub struct Acc {
     sq: Real,
     worst: Real,
     n: u64,
 }
 
 impl Acc {
-    fn push(&mut self, e: Real) {
+    pub fn push(&mut self, e: Real) {
         if e.is_finite() {
             self.sq += e * e;
             self.n += 1;
@@ -64,6 +66,10 @@ impl Acc {
                 self.worst = e;
             }
         }
+    }
+    /// The statistic, if any sample came.
+    pub fn stat_if_any(&self) -> Option<ErrorStat> {
+        (self.n > 0).then(|| self.stat())
     }
     fn stat(&self) -> ErrorStat {
         ErrorStat {

@@ -138,8 +138,8 @@ impl Summary {
             inplane_m: fin.inplane.0.hypot(fin.inplane.1),
             t_ring_lost_s: m.t_ring_lost,
             t_aligned_s: m.t_aligned,
-            force_rms_error_n: m.force_hold.rms(),
-            force_push_rms_error_n: m.force_push.rms(),
+            force_rms_error_n: m.force_hold.stat_if_any().map(|s| s.rms),
+            force_push_rms_error_n: m.force_push.stat_if_any().map(|s| s.rms),
             t_cylinder_contact_s: m.t_cyl,
             f_d_n: info.f_d_n,
             t_end_s: info.t_end_s,
@@ -190,9 +190,9 @@ impl Summary {
             t_ring_lost_s: m.t_ring_lost,
             trace_rows: None,
             sensing: m.sensing.summary(),
-            force_y_hold_rms_error_n: m.force_hold.rms(),
-            force_y_hold_max_error_n: m.force_hold.max,
-            force_y_push_rms_error_n: m.force_push.rms(),
+            force_y_hold_rms_error_n: m.force_hold.stat_if_any().map(|s| s.rms),
+            force_y_hold_max_error_n: m.force_hold.stat_if_any().map(|s| s.worst.abs()),
+            force_y_push_rms_error_n: m.force_push.stat_if_any().map(|s| s.rms),
             criteria,
         }
     }
