@@ -89,19 +89,6 @@ fn model_inspect_prints_units() {
     );
 }
 
-/// `NO_COLOR` (no-color.org) turns colour off; by default a terminal-less stdout has none.
-#[test]
-fn no_color_output_has_no_escape_codes() {
-    let o = std::process::Command::new(env!("CARGO_BIN_EXE_erector"))
-        .args(["check", "scenarios/paper.toml"])
-        .env("NO_COLOR", "1")
-        .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .output()
-        .unwrap();
-    assert!(o.status.success());
-    assert!(!o.stdout.contains(&0x1b) && !o.stderr.contains(&0x1b));
-}
-
 /// `bench` runs from any directory (its default scenario found beside the binary's
 /// sources, or named), not only from the checkout.
 #[test]

@@ -108,11 +108,8 @@ pub fn load_sweep(path: &Path) -> Result<SweepFile, SweepError> {
 /// spelling: `[[param]]`, `[[ param ]]`, an inline array) or a key only sweeps have. A text
 /// that does not parse is not one (the scenario loader then names the syntax error).
 pub fn is_sweep_text(text: &str) -> bool {
-    text.parse::<toml::Table>().is_ok_and(|t| {
-        ["param", "runs_per_point", "samples", "common_seeds", "set"]
-            .iter()
-            .any(|k| t.contains_key(*k))
-    })
+    text.parse::<toml::Table>()
+        .is_ok_and(|t| crate::scenario::is_sweep_table(&t))
 }
 
 /// Grid (cartesian product of lists and ranges) times a Latin hypercube over the random

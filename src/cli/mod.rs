@@ -137,8 +137,8 @@ pub fn progress_bar(
 ) -> Option<indicatif::ProgressBar> {
     (!quiet && std::io::IsTerminal::is_terminal(&std::io::stderr())).then(|| {
         let b = indicatif::ProgressBar::new(len);
-        // `{bar}` in a template becomes the terminal-wide bar, coloured unless NO_COLOR
-        let bar = if color(false) {
+        // `{bar}` becomes the terminal-wide bar, on stderr: coloured unless NO_COLOR
+        let bar = if color(true) {
             "{wide_bar:.cyan/blue}"
         } else {
             "{wide_bar}"

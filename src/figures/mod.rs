@@ -68,7 +68,7 @@ pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
 }
 
 /// A panel over time.
-fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
+pub(super) fn panel(title: &str, y_label: &str, series: Vec<Series>) -> Panel {
     Panel {
         title: title.into(),
         x_label: "time (s)".into(),

@@ -1,6 +1,7 @@
 //! Fig. 13 (not in the paper): the wrench the controller uses beside the truth (issue 15):
 //! the contact wrench in C, the compensated reading, and the raw flange reading.
-use super::plot::{figure, series, Panel};
+use super::panel;
+use super::plot::{figure, series};
 use std::collections::HashMap;
 use std::path::Path;
 
@@ -25,13 +26,6 @@ pub const COLUMNS: [&str; 15] = [
 
 /// `fig13_sensing` of one run directory from its columns `c` (with `t_s` and [`COLUMNS`]).
 pub fn sensing_figure(dir: &Path, c: &HashMap<String, Vec<f64>>) -> anyhow::Result<String> {
-    let t = "time (s)";
-    let panel = |title: &str, unit: &str, s| Panel {
-        title: title.into(),
-        x_label: t.into(),
-        y_label: unit.into(),
-        series: s,
-    };
     figure(
         &dir.join("fig13_sensing"),
         "Fig. 13: the wrench the controller uses against the truth (C, about the control point)",
@@ -80,12 +74,6 @@ pub fn sensing_figure(dir: &Path, c: &HashMap<String, Vec<f64>>) -> anyhow::Resu
 /// compensated F/T, or the estimate with `force_source = "observer"`) and the momentum
 /// observer's estimate.
 pub fn sensorless_figure(dir: &Path, c: &HashMap<String, Vec<f64>>) -> anyhow::Result<String> {
-    let panel = |title: &str, unit: &str, s| Panel {
-        title: title.into(),
-        x_label: "time (s)".into(),
-        y_label: unit.into(),
-        series: s,
-    };
     let three = |truth: &str, reading: &str, est: &str| {
         vec![
             series(c, "t_s", truth, "true contact", 1.0, 0.0),

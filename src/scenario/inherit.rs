@@ -6,10 +6,18 @@ use super::load::{err, toml_error, ScenarioError};
 use super::Scenario;
 use std::path::{Path, PathBuf};
 
+/// The top-level keys only a sweep file has (`erector sweep`'s format).
+pub const SWEEP_ONLY_KEYS: [&str; 5] =
+    ["param", "runs_per_point", "samples", "common_seeds", "set"];
+
+/// Whether a TOML table is a sweep file's: a key only sweeps have.
+pub fn is_sweep_table(table: &toml::Table) -> bool {
+    SWEEP_ONLY_KEYS.iter().any(|k| table.contains_key(*k))
+}
+
 /// A sweep file (its `[[param]]` or a key only sweeps have) read as a scenario by mistake.
 pub(super) fn refuse_sweep(table: &toml::Table, file: &Path) -> Result<(), ScenarioError> {
-    const SWEEP_ONLY: [&str; 5] = ["param", "runs_per_point", "samples", "common_seeds", "set"];
-    if SWEEP_ONLY.iter().any(|k| table.contains_key(*k)) {
+    if is_sweep_table(table) {
         return Err(err(
             file,
             "this is a sweep file (it has [[param]]): run it with `erector sweep FILE`",

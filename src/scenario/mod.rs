@@ -15,6 +15,7 @@ mod validate;
 pub use controller::*;
 pub use environment::*;
 pub use faults::*;
+pub use inherit::is_sweep_table;
 pub use load::{
     apply_sets, apply_sets_as, fnv64, load, load_scenario, parse_scenario, relative_to,
     scenario_hash, suggest_unknown, ScenarioError,
