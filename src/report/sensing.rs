@@ -35,6 +35,11 @@ pub struct SensingSummary {
     pub estimate_C: BTreeMap<String, ErrorStat>,
     #[serde(default)]
     pub estimate_force_y_mean_n: Real,
+    /// The estimate's lag behind the truth along C.y (s): the shift, up to 0.25 s, that
+    /// makes the estimate's RMS error from the shifted truth least (a first-order lag of
+    /// time constant 1/K_O shows about 1/K_O on a slowly varying force).
+    #[serde(default)]
+    pub estimate_lag_s: Option<Real>,
 }
 
 /// One sample's errors (compensated − true wrench, estimate − truth pose, sensed − true
@@ -46,6 +51,7 @@ pub struct SenseSample<'a> {
     pub pose_err_C: &'a [Real; 6],
     pub stroke_err: &'a [Real],
     pub est_err_C: &'a [Real; 6],
+    pub t: Real,
 }
 
 /// RMS and worst of an error, sample by sample (non-finite samples left out: a run whose
@@ -79,6 +85,70 @@ impl Acc {
     }
 }
 
+/// The least-squares lag between two series: per shift `k` of up to `LAG_WINDOW - 1`
+/// samples, `Σ (est(t) − truth(t − k))²` over every sample with a full window behind it (the
+/// truth's last samples in a ring buffer, allocated once).
+#[derive(Debug, Clone)]
+pub struct LagAcc {
+    truth: Vec<Real>,
+    sq: Vec<Real>,
+    head: usize,
+    filled: usize,
+    /// The sample interval, from the first two samples.
+    t_prev: Option<Real>,
+    dt: Option<Real>,
+}
+
+/// The lag window (samples): 0.25 s at 1 kHz.
+pub const LAG_WINDOW: usize = 251;
+
+impl Default for LagAcc {
+    fn default() -> Self {
+        LagAcc {
+            truth: vec![0.0; LAG_WINDOW],
+            sq: vec![0.0; LAG_WINDOW],
+            head: 0,
+            filled: 0,
+            t_prev: None,
+            dt: None,
+        }
+    }
+}
+
+impl LagAcc {
+    pub fn push(&mut self, t: Real, truth: Real, est: Real) {
+        if !(truth.is_finite() && est.is_finite()) {
+            return;
+        }
+        if let Some(tp) = self.t_prev.replace(t) {
+            self.dt.get_or_insert(t - tp);
+        }
+        let n = self.truth.len();
+        self.head = (self.head + 1) % n;
+        self.truth[self.head] = truth;
+        self.filled = (self.filled + 1).min(n);
+        if self.filled < n {
+            return;
+        }
+        for (k, sq) in self.sq.iter_mut().enumerate() {
+            let e = est - self.truth[(self.head + n - k) % n];
+            *sq += e * e;
+        }
+    }
+
+    /// The best shift in seconds, once a full window was seen.
+    pub fn lag_s(&self) -> Option<Real> {
+        let dt = self.dt?;
+        (self.filled == self.truth.len()).then(|| {
+            let k = (0..self.sq.len())
+                .min_by(|&a, &b| self.sq[a].total_cmp(&self.sq[b]))
+                .unwrap_or(0);
+            // to the nanosecond: dt comes from a difference of sample times
+            (k as Real * dt * 1e9).round() / 1e9
+        })
+    }
+}
+
 /// The accumulator (no allocation per sample).
 #[derive(Debug, Clone, Default)]
 pub struct SensingStats {
@@ -91,6 +161,7 @@ pub struct SensingStats {
     stroke: Acc,
     est: [Acc; 6],
     est_fy_sum: Real,
+    est_lag: LagAcc,
 }
 
 impl SensingStats {
@@ -112,6 +183,8 @@ impl SensingStats {
             self.est[k].push(s.est_err_C[k]);
         }
         self.est_fy_sum += s.true_fy + s.est_err_C[1];
+        self.est_lag
+            .push(s.t, s.true_fy, s.true_fy + s.est_err_C[1]);
     }
 
     /// The block, if any sample was in contact.
@@ -138,6 +211,35 @@ impl SensingStats {
                 .map(|(k, a)| (k.to_string(), a.stat()))
                 .collect(),
             estimate_force_y_mean_n: self.est_fy_sum / self.samples as Real,
+            estimate_lag_s: self.est_lag.lag_s(),
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A series delayed by exactly 30 samples (a 2 Hz sine plus a step, sampled at 1 kHz) is
+    /// found 0.030 s behind; the same series undelayed, 0 s behind.
+    #[test]
+    fn the_lag_is_the_shift_that_aligns_the_series() {
+        let f = |i: i64| {
+            (i as Real * 1e-3 * 4.0 * std::f64::consts::PI).sin() + (i > 600) as i64 as Real
+        };
+        for delay in [0, 30] {
+            let mut acc = LagAcc::default();
+            for i in 0..2000 {
+                acc.push(i as Real * 1e-3, f(i), f(i - delay));
+            }
+            let lag = acc.lag_s().unwrap();
+            assert!((lag - delay as Real * 1e-3).abs() < 1e-12, "{delay}: {lag}");
+        }
+        // fewer samples than the window: no lag
+        let mut acc = LagAcc::default();
+        for i in 0..100 {
+            acc.push(i as Real * 1e-3, 1.0, 1.0);
+        }
+        assert_eq!(acc.lag_s(), None);
     }
 }

@@ -182,6 +182,7 @@ impl<'a> Loop<'a> {
                 pose_err_C: &sensing.pose_err_C,
                 stroke_err: &self.stroke_err,
                 est_err_C: &sensing.est_err_C,
+                t,
             });
         }
         match trace {
