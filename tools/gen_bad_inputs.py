@@ -46,7 +46,7 @@ sc("sc_noise_negative.toml", "[sensor]\nnoise_force_n = -1.0\n", "sensor.noise_f
 sc("sc_pieces_zero.toml", "[segment]\npieces = 0\n", "segment.pieces = 0: must be >= 1")
 sc("sc_width_huge.toml", "[segment]\nw_m = 1e308\n", "segment.w_m = 100000000")
 sc("sc_sensor_link.toml", '[robot]\nsensor_link = "nosuch"\n', "robot.sensor_link: link 'nosuch' is not in the URDF")
-sc("sc_q_start_length.toml", "[robot]\nq_start = [0.1]\n", "line 4, column 11: robot.q_start: invalid length 1, expected an array of length 6")
+sc("sc_q_start_length.toml", "[robot]\nq_start = [0.1]\n", "robot.q_start has 1 values for the 6 joints after the first")
 sc("sc_timeout_zero.toml", "[controller]\nft_timeout_s = 0.0\n", "controller.ft_timeout_s = 0: must be finite and > 0")
 sc("sc_urdf_cycle.toml", "", "bad_cycle.urdf", head='name = "bad"\nurdf = "../urdf/bad_cycle.urdf"\n')
 
@@ -87,8 +87,10 @@ urdf("urdf_no_sensor_link.urdf",
      .replace('<link name="sensor">', '<link name="sensor_disc">')
      .replace('<parent link="sensor"/><child link="segment"/>', '<parent link="sensor_disc"/><child link="segment"/>'),
      "robot.sensor_link: link 'sensor' is not in the URDF", cmd="scenario")
-urdf("urdf_six_joints.urdf", rep('<joint name="q6_yaw" type="revolute">', '<joint name="q6_yaw" type="fixed">'),
-     "the erector controller needs exactly 6 free joints", cmd="scenario")
+# five movable joints: none locked by default, five free
+urdf("urdf_five_joints.urdf", rep('<joint name="q6_yaw" type="revolute">', '<joint name="q6_yaw" type="fixed">')
+     .replace('<joint name="q5_pitch" type="revolute">', '<joint name="q5_pitch" type="fixed">'),
+     "has 5 movable joints, 5 free besides the locked ones []: the erector controller needs exactly 6 free joints", cmd="scenario")
 urdf("urdf_unknown_joint_type.urdf", rep('<joint name="q4_roll" type="revolute">', '<joint name="q4_roll" type="weird">'),
      "invalid URDF/XML")
 urdf("urdf_inf_mass.urdf", rep('<mass value="120"/>', '<mass value="inf"/>'), "link 'head_pitch': mass inf")

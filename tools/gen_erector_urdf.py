@@ -11,66 +11,11 @@ except the sensor and segment frames, whose axes are the constraint frame's
 (x radial = W.z, y axial = W.y, z tangential = -W.x).
 """
 import math
+import os
+import sys
 
-STEEL = 7850.0  # kg/m^3
-
-
-def box_solid(m, a, b, c):
-    """Principal inertia of a solid box of mass m, edges a (x), b (y), c (z)."""
-    return (m * (b * b + c * c) / 12, m * (a * a + c * c) / 12, m * (a * a + b * b) / 12)
-
-
-def box_tube(m, length, b, c):
-    """Rectangular steel tube along local x: outer b x c, length `length`, mass m; the wall t
-    is solved so that the tube is solid steel (7850 kg/m^3) of mass m.
-    Inertia = outer solid box minus inner solid box at that density."""
-    # (b - 2t)(c - 2t) = b c - m / (rho L)  ->  quadratic in s = 2t
-    inner = b * c - m / (STEEL * length)
-    s = ((b + c) - math.sqrt((b + c) ** 2 - 4 * (b * c - inner))) / 2
-    t = s / 2
-    vo = length * b * c
-    vi = length * (b - 2 * t) * (c - 2 * t)
-    rho = m / (vo - vi)
-    io = box_solid(rho * vo, length, b, c)
-    ii = box_solid(rho * vi, length, b - 2 * t, c - 2 * t)
-    return tuple(x - y for x, y in zip(io, ii)), t
-
-
-def hollow_cylinder(m, ri, ro, length):
-    """Hollow cylinder about local y (axis), mass m."""
-    iax = m * (ri * ri + ro * ro) / 2
-    itr = m * (3 * (ri * ri + ro * ro) + length * length) / 12
-    return (itr, iax, itr)
-
-
-def solid_cylinder_z(m, r, h):
-    return (m * (3 * r * r + h * h) / 12, m * (3 * r * r + h * h) / 12, m * r * r / 2)
-
-
-def sector(m, r1, r2, phi, w):
-    """Hollow-cylinder sector (segment), axis along T.y, centred on T.x, about its COG.
-    Returns (x_cog_from_axis, (Ixx, Iyy, Izz)) in T axes (x radial, y axial, z tangential);
-    the products of inertia vanish by symmetry."""
-    area = phi / 2 * (r2 ** 2 - r1 ** 2)
-    rho_w = m / (area * w)  # mass per unit volume
-    # integrals over the cross-section (r dr dtheta) times w
-    ix = rho_w * w * (r2 ** 3 - r1 ** 3) / 3 * 2 * math.sin(phi / 2)  # int x dm
-    ixx = rho_w * w * (r2 ** 4 - r1 ** 4) / 4 * (phi / 2 + math.sin(phi) / 2)  # int x^2
-    izz = rho_w * w * (r2 ** 4 - r1 ** 4) / 4 * (phi / 2 - math.sin(phi) / 2)  # int z^2
-    yy = m * w * w / 12  # int y^2
-    xc = ix / m
-    sxx = ixx - m * xc * xc  # int (x - xc)^2 dm
-    return xc, (yy + izz, sxx + izz, sxx + yy), rho_w
-
-
-def fmt(v):
-    return " ".join(f"{x:.10g}" for x in v)
-
-
-def inertia_tag(i):
-    return (f'<inertia ixx="{i[0]:.9g}" ixy="0" ixz="0" iyy="{i[1]:.9g}" iyz="0" '
-            f'izz="{i[2]:.9g}"/>')
-
+sys.path.insert(0, os.path.dirname(__file__))
+from gen_erector_urdf_lib import box_solid, box_tube, hollow_cylinder, solid_cylinder_z, sector, fmt, inertia_tag  # noqa: E402
 
 # ---------------------------------------------------------------- geometry
 R1, R2, PHI, W = 2.35, 2.50, math.radians(44.0), 1.0

@@ -171,12 +171,11 @@ fn engine_step(sc: &scenario::Scenario, urdf: &Path, mode: ContactMode) -> anyho
 
 /// The erector's multibody alone (no scene), at rest without gravity.
 fn arm_alone_step(b: &sim::Built, sc: &scenario::Scenario) -> Stat {
-    let mut p =
-        crate::plant::Multibody::new(&b.nominal, true, &[(0, sc.robot.q0_rad)], sc.sim.dt_s);
+    let q = b.plant.truth().q();
+    let held: Vec<(usize, crate::Real)> = b.locked.iter().map(|&k| (k, q[k])).collect();
+    let mut p = crate::plant::Multibody::new(&b.nominal, true, &held, sc.sim.dt_s);
     p.configure(&sc.sim);
     p.set_gravity(nalgebra::Vector3::zeros());
-    let mut q = vec![sc.robot.q0_rad];
-    q.extend_from_slice(&sc.robot.q_start);
     p.set_state(&q, &vec![0.0; q.len()]);
     time_it(50, 40, || p.step())
 }

@@ -42,13 +42,18 @@ pub fn run(a: CheckArgs) -> anyhow::Result<()> {
     let b = sim::build(&sc, &urdf)?;
     let layout = b.plant.truth().layout().clone();
     println!(
-        "{}: ok, scenario '{}', {} contact, {} acting cylinders of {}, URDF {}",
+        "{}: ok, scenario '{}', {} contact, {} acting cylinders of {}, URDF {}, locked joints [{}]",
         path.display(),
         sc.name,
         sc.contact.as_str(),
         layout.acting().count(),
         layout.cylinders.len(),
-        urdf.display()
+        urdf.display(),
+        b.locked
+            .iter()
+            .map(|&k| b.nominal.joints[k].name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
     );
     Ok(())
 }

@@ -277,6 +277,7 @@ fn option_key(key: &str) -> bool {
             | "cylinders.spacing_deg"
             | "segment.thickness_m"
             | "robot.place_at_slot"
+            | "robot.locked_joints"
     )
 }
 

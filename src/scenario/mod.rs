@@ -181,11 +181,18 @@ impl Default for Sim {
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct Robot {
-    /// Rotation around the spine (slot around the ring), fixed during a placement (rad).
+    /// The first joint's start value: the rotation about the tunnel axis that faces the slot
+    /// around the ring (rad; the spine of models/erector.urdf, the ring carriage of
+    /// models/erector6.urdf).
     pub q0_rad: Real,
-    /// Start configuration of q1..q6 (rad or m).
-    pub q_start: [Real; 6],
-    /// Place the segment in its slot at the start: solve for q1..q6 (from `q_start`) so that
+    /// Start values of the joints after the first (rad or m), one per joint.
+    pub q_start: Vec<Real>,
+    /// The joints held at their start value during the placement, by URDF name. Not given:
+    /// the first joint when the robot has more than six, none otherwise (the controller
+    /// needs six free joints for the six task axes).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub locked_joints: Option<Vec<String>>,
+    /// Place the segment in its slot at the start: solve for the free joints (from `q_start`) so that
     /// its centre of gravity sits at the sector's radius on the slot's centre line, axes
     /// radial/axial/tangential, at the axial position `q_start` gives. For segments other
     /// than the one the erector's start pose was made for (another radius or section).
@@ -200,7 +207,8 @@ impl Default for Robot {
     fn default() -> Self {
         Robot {
             q0_rad: 0.0,
-            q_start: [0.0; 6],
+            q_start: vec![0.0; 6],
+            locked_joints: None,
             place_at_slot: false,
             sensor_link: "sensor".into(),
             segment_link: "segment".into(),

@@ -48,17 +48,7 @@ impl RunStart {
         let segment_frame = model
             .frame_id(&sc.robot.segment_link)
             .map_err(|e| input(format!("{}: robot.segment_link: {e}", sc_path.display())))?;
-        let mut q = vec![sc.robot.q0_rad];
-        q.extend_from_slice(&sc.robot.q_start);
-        if q.len() != model.nq() {
-            return Err(input(format!(
-                "{}: robot.q_start has {} values for the {} joints after q0 of {}",
-                sc_path.display(),
-                sc.robot.q_start.len(),
-                model.nq().saturating_sub(1),
-                urdf.display()
-            )));
-        }
+        let q = crate::sim::setup::start_q(&sc, &model, &urdf).map_err(|e| input(e.to_string()))?;
         let mut data = DynData::new(&model);
         kinematics::forward_kinematics(&model, &mut data, &q);
         let X_WT0 = iso(&kinematics::frame_pose(&model, &data, segment_frame));

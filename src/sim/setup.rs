@@ -29,11 +29,28 @@ pub enum SetupError {
         index: usize,
         n: usize,
     },
-    #[error("{file}: the robot has {n} movable joints, {free} free besides the locked q0: the erector controller needs exactly 6 free joints")]
+    #[error("{file}: robot.locked_joints: {urdf} has {n} movable joints, {free} free besides the locked ones [{locked}]: the erector controller needs exactly 6 free joints")]
     JointCount {
         file: PathBuf,
+        urdf: PathBuf,
         n: usize,
         free: usize,
+        locked: String,
+    },
+    #[error("{file}: robot.locked_joints: '{joint}' is not a movable joint of {urdf} (movable: {movable})")]
+    UnknownJoint {
+        file: PathBuf,
+        urdf: PathBuf,
+        joint: String,
+        movable: String,
+    },
+    #[error("{file}: robot.q_start has {given} values for the {n} joints after the first of {urdf} ({names})")]
+    StartLength {
+        file: PathBuf,
+        urdf: PathBuf,
+        given: usize,
+        n: usize,
+        names: String,
     },
     #[error("{file}: robot.place_at_slot: the erector cannot hold the segment in its slot: {why}")]
     Unreachable { file: PathBuf, why: String },
@@ -112,15 +129,7 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
         l.inertia = sector.inertia(sc.segment.mass_kg);
     }
     let nominal = RobotModel::compile(desc).map_err(|e| e.in_file(urdf_path))?;
-    let locked = vec![0];
-    let free = (0..nominal.nq()).filter(|k| !locked.contains(k)).count();
-    if free != 6 {
-        return Err(SetupError::JointCount {
-            file: urdf_path.into(),
-            n: nominal.nq(),
-            free,
-        });
-    }
+    let locked = locked_joints(sc, &nominal, urdf_path)?;
     let (controller_model, perturbation) = if sc.model_error.enabled {
         let (m, f) = nominal
             .perturbed(&sc.model_error.spec, model_seed(sc.seed))
@@ -129,14 +138,14 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
     } else {
         (nominal.clone(), None)
     };
-    let mut q = vec![sc.robot.q0_rad];
-    q.extend_from_slice(&sc.robot.q_start);
+    let mut q = start_q(sc, &nominal, urdf_path)?;
     if sc.robot.place_at_slot {
         let frame = nominal.frame_id(&sc.robot.segment_link)?;
         q = place_at_slot(&nominal, sc, frame, &q, &locked)?;
     }
     check_start_limits(sc, &nominal, &q, &locked)?;
-    let mut plant = Plant::build(&nominal, sc, &[(0, sc.robot.q0_rad)], &q, seg_link);
+    let held: Vec<(usize, crate::Real)> = locked.iter().map(|&k| (k, q[k])).collect();
+    let mut plant = Plant::build(&nominal, sc, &held, &q, seg_link);
     check_start_overlaps(sc, &plant)?;
     // the actuators: effort limits of the free joints (a locked one has no actuator here)
     let limits: Vec<crate::Real> = (0..nominal.nq())
@@ -180,6 +189,73 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
         sensor_frame,
         locked,
     })
+}
+
+/// The joints `robot.locked_joints` names (model indices), or by default the first when the
+/// robot has more than six; six must stay free.
+pub fn locked_joints(sc: &Scenario, m: &RobotModel, urdf: &Path) -> Result<Vec<usize>, SetupError> {
+    let names = || {
+        m.joints
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let locked: Vec<usize> = match &sc.robot.locked_joints {
+        None => (m.nq() > 6).then_some(0).into_iter().collect(),
+        Some(list) => {
+            list.iter()
+                .map(|n| {
+                    m.joints.iter().position(|j| &j.name == n).ok_or_else(|| {
+                        SetupError::UnknownJoint {
+                            file: sc.file.clone(),
+                            urdf: urdf.into(),
+                            joint: n.clone(),
+                            movable: names(),
+                        }
+                    })
+                })
+                .collect::<Result<_, _>>()?
+        }
+    };
+    let free = (0..m.nq()).filter(|k| !locked.contains(k)).count();
+    if free != 6 {
+        return Err(SetupError::JointCount {
+            file: sc.file.clone(),
+            urdf: urdf.into(),
+            n: m.nq(),
+            free,
+            locked: locked
+                .iter()
+                .map(|&k| m.joints[k].name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+        });
+    }
+    Ok(locked)
+}
+
+/// The start configuration: `q0_rad` for the first joint, `q_start` for the others.
+pub fn start_q(sc: &Scenario, m: &RobotModel, urdf: &Path) -> Result<Vec<crate::Real>, SetupError> {
+    let n = m.nq().saturating_sub(1);
+    if sc.robot.q_start.len() != n {
+        return Err(SetupError::StartLength {
+            file: sc.file.clone(),
+            urdf: urdf.into(),
+            given: sc.robot.q_start.len(),
+            n,
+            names: m
+                .joints
+                .iter()
+                .skip(1)
+                .map(|j| j.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+        });
+    }
+    let mut q = vec![sc.robot.q0_rad];
+    q.extend_from_slice(&sc.robot.q_start);
+    Ok(q)
 }
 
 /// Start overlaps deeper than this are a scene that cannot start (m): 10 times rapier's

@@ -86,7 +86,7 @@
     <inertial><origin xyz="0 0 -0.40"/><mass value="150"/><inertia ixx="5.625" ixy="0" ixz="0" iyy="4.25" iyz="0" izz="7.625"/></inertial>
     <collision><origin xyz="0 0 -0.40"/><geometry><box size="0.5 0.6 0.3"/></geometry></collision>
   </link>
-  <joint name="q5_pitch" type="revolute">
+  <joint name="q5_pitch" type="fixed">
     <parent link="head_roll"/><child link="head_pitch"/>
     <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/>
     <limit lower="-0.3" upper="0.3" effort="20000" velocity="0.3"/>
