@@ -66,8 +66,15 @@ fn model_terms_do_not_allocate() {
     );
 }
 
+/// The controller with q0 locked (six free joints) and with every joint free (seven: the
+/// null-space path, `control::redundant`).
 #[test]
 fn controller_update_does_not_allocate() {
+    controller_update_does_not_allocate_with(vec![0]);
+    controller_update_does_not_allocate_with(vec![]);
+}
+
+fn controller_update_does_not_allocate_with(locked: Vec<usize>) {
     use erector::control::{Controller, ControllerSetup, CylinderGeometry};
     use erector::scenario::Scenario;
     use erector::sensor::{FtReading, Measurements};
@@ -79,7 +86,7 @@ fn controller_update_does_not_allocate() {
         segment_frame: m.frame_id("segment").unwrap(),
         sensor_frame: m.frame_id("sensor").unwrap(),
         sector: erector::scene::Sector::from_segment(&sc.segment),
-        locked: vec![0],
+        locked: locked.clone(),
         cylinders: CylinderGeometry {
             p0_W: vec![
                 Vector3::new(0.47, -1.05, 2.38),
@@ -132,7 +139,10 @@ fn controller_update_does_not_allocate() {
     }
     let n = allocs() - before;
     assert!(acc.is_finite());
-    assert_eq!(n, 0, "{n} heap allocations in 1000 controller updates");
+    assert_eq!(
+        n, 0,
+        "locked {locked:?}: {n} heap allocations in 1000 controller updates"
+    );
 }
 
 thread_local! {

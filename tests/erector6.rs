@@ -1,6 +1,7 @@
-//! The second erector (issue 17): models/erector6.urdf, a ring-type layout with six joints,
-//! none locked; its model against closed forms, its placement, and the scenario keys that
-//! say which joints are locked.
+//! Other erectors (issue 17): models/erector6.urdf, a ring-type layout with six joints, none
+//! locked (its model against closed forms, its placement), the first erector with all seven
+//! joints free (the null space holds the posture), and the scenario keys that say which
+//! joints are locked.
 use erector::dynamics::{crba::crba, gravity, jacobian::frame_jacobian, DynData};
 use erector::model::RobotModel;
 
@@ -89,7 +90,7 @@ fn bad_joint_keys_are_refused_by_name() {
     let o = erector(&["check", e6, "--set", "robot.locked_joints=[\"q0_spine\"]"]);
     refused(&o, &[e6, "robot.locked_joints", "'q0_spine'", "r0_ring"]);
     let o = erector(&["check", e6, "--set", "robot.locked_joints=[\"r0_ring\"]"]);
-    refused(&o, &[e6, "robot.locked_joints", "5 free", "exactly 6"]);
+    refused(&o, &[e6, "robot.locked_joints", "5 free", "at least 6"]);
     let o = erector(&[
         "check",
         e6,
@@ -102,12 +103,51 @@ fn bad_joint_keys_are_refused_by_name() {
     );
     let o = erector(&[
         "check",
+        e6,
+        "--set",
+        "robot.locked_joints=[\"r0_ring\", \"r1_lift\"]",
+    ]);
+    refused(&o, &[e6, "robot.locked_joints", "4 free", "at least 6"]);
+}
+
+/// The first erector with every joint free (seven for six task axes, the null space held at
+/// the start posture, `control::redundant`): the placement passes, and the spine q0 does move
+/// (more than 0.1 mrad: measured up to 5.3 mrad) so it was not held some other way; the
+/// momentum observer, built for six free joints, is refused as the force source there.
+#[test]
+fn seven_free_joints_place_the_segment_through_the_null_space() {
+    let d = fresh_tmp("erector6", "seven");
+    let o = erector(&[
+        "run",
         "scenarios/paper.toml",
+        "--quiet",
+        "--out",
+        s(&d),
         "--set",
         "robot.locked_joints=[]",
     ]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
+    let t = erector::trace::Trace::read(&d.join("trace.csv")).unwrap();
+    let q0 = t.column("q0_rad").unwrap();
+    let moved = q0.iter().fold(0.0f64, |m, v| m.max(v.abs()));
+    assert!(moved > 1e-4, "q0 stayed within {moved} rad");
+    let sum: serde_json::Value = serde_json::from_slice(&read(&d.join("summary.json"))).unwrap();
+    assert!(
+        sum["sensing"]["estimate_C"].as_object().unwrap().is_empty(),
+        "no estimate with seven free joints: {}",
+        sum["sensing"]["estimate_C"]
+    );
+    let _ = std::fs::remove_dir_all(&d);
+    let o = erector(&[
+        "check",
+        "scenarios/paper.toml",
+        "--set",
+        "robot.locked_joints=[]",
+        "--set",
+        "controller.force_source=observer",
+    ]);
     refused(
         &o,
-        &["scenarios/paper.toml", "robot.locked_joints", "7 free"],
+        &["scenarios/paper.toml", "controller.force_source", "7"],
     );
 }

@@ -90,7 +90,7 @@ urdf("urdf_no_sensor_link.urdf",
 # five movable joints: none locked by default, five free
 urdf("urdf_five_joints.urdf", rep('<joint name="q6_yaw" type="revolute">', '<joint name="q6_yaw" type="fixed">')
      .replace('<joint name="q5_pitch" type="revolute">', '<joint name="q5_pitch" type="fixed">'),
-     "has 5 movable joints, 5 free besides the locked ones []: the erector controller needs exactly 6 free joints", cmd="scenario")
+     "has 5 movable joints, 5 free besides the locked ones []: the erector controller needs at least 6 free joints", cmd="scenario")
 urdf("urdf_unknown_joint_type.urdf", rep('<joint name="q4_roll" type="revolute">', '<joint name="q4_roll" type="weird">'),
      "invalid URDF/XML")
 urdf("urdf_inf_mass.urdf", rep('<mass value="120"/>', '<mass value="inf"/>'), "link 'head_pitch': mass inf")

@@ -29,6 +29,7 @@ pub mod linearization;
 pub mod momentum;
 pub mod observer;
 pub mod payload;
+pub mod redundant;
 pub mod selection;
 pub mod supervision;
 mod terms;
@@ -86,8 +87,11 @@ pub struct Controller {
     cfg: scenario::Controller,
     laws: [Law; 6],
     setup: ControllerSetup,
-    /// The six free joints, in order.
+    /// The six free joints, in order (the first six when more are free: then `redundant`
+    /// carries every one and these are not used for the efforts).
     free: [usize; 6],
+    /// More than six free joints: the terms over all of them and the null-space posture.
+    redundant: Option<redundant::Redundant>,
     dt: Real,
     /// The hold pose (the start pose as estimated at the first update; re-set by a release).
     p_d: Option<(V3, UnitQuaternion<Real>)>,
@@ -117,9 +121,12 @@ impl Controller {
     pub fn new(model: RobotModel, cfg: &scenario::Controller, setup: ControllerSetup) -> Self {
         let n = model.nq();
         let free: Vec<usize> = (0..n).filter(|k| !setup.locked.contains(k)).collect();
-        let free: [usize; 6] = free
-            .try_into()
-            .expect("the controller needs exactly six free joints (checked at setup)");
+        assert!(
+            free.len() >= 6,
+            "the controller needs six free joints (checked at setup)"
+        );
+        let redundant = (free.len() > 6).then(|| redundant::Redundant::new(free.clone()));
+        let free: [usize; 6] = std::array::from_fn(|k| free[k]);
         let mut data = DynData::new(&model);
         // the CRBA may skip the rows and columns of leading locked joints: never used
         data.locked_leading = (0..n).take_while(|k| setup.locked.contains(k)).count();
@@ -129,6 +136,7 @@ impl Controller {
             cfg: cfg.clone(),
             laws: [l.x, l.y, l.z, l.rx, l.ry, l.rz],
             free,
+            redundant,
             dt: 1.0 / cfg.rate_hz,
             p_d: None,
             axes: [AxisState::default(); 6],
@@ -343,34 +351,5 @@ impl Controller {
             o.apply(twist, &mut a_W, self.dt);
         }
         a_W
-    }
-
-    /// Stage 7: eq. (13) and eq. (9); writes the efforts. Returns (damped, saturated).
-    fn linearize(&mut self, x: &Terms, w: &Sensed, a_W: &Vector6<Real>) -> (bool, bool) {
-        let c = &self.cfg;
-        // the condition number from an SVD every 50th update: J changes little in 50 ms at
-        // the placement's joint speeds (a few mrad/s), and one SVD costs half an update
-        if self.updates % 50 == 0 {
-            let sv = x.J.singular_values();
-            self.cond = sv.max() / sv.min().max(1e-300);
-        }
-        let damped = self.cond > c.cond_max;
-        let u =
-            linearization::resolved_acceleration(&x.J, &(a_W - x.jdqd), damped, c.damping_lambda);
-        let F_W = Vector6::new(w.f_W.x, w.f_W.y, w.f_W.z, w.t_F.x, w.t_F.y, w.t_F.z);
-        let tau6 = linearization::joint_efforts(&x.D, &u, &x.J, &F_W, &x.bias, &x.fric);
-        let mut saturated = false;
-        self.tau.fill(0.0);
-        for (k, t) in tau6.into_iter().enumerate() {
-            let j = self.free[k];
-            let limit = self.model.joints[j].effort;
-            saturated |= t.abs() > limit;
-            self.tau[j] = if c.saturate_efforts {
-                t.clamp(-limit, limit)
-            } else {
-                t
-            };
-        }
-        (damped, saturated)
     }
 }

@@ -163,6 +163,14 @@ impl super::Controller {
     /// F]` in W, from the measured efforts and the encoders on the controller's model.
     pub(super) fn observe(&mut self, m: &crate::sensor::Measurements, x: &super::Terms) {
         let s = &mut self.sensorless;
+        if self.redundant.is_some() {
+            // the observer is built for six free joints: no estimate (NaN) with more
+            s.last = Estimate {
+                wrench_W: Vector6::repeat(Real::NAN),
+                outside: Real::NAN,
+            };
+            return;
+        }
         crate::dynamics::gravity(&self.model, &mut self.data, &m.q, &mut s.g);
         let f = &self.free;
         let g = Vector6::from_fn(|k, _| s.g[f[k]]);

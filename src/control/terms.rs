@@ -36,6 +36,8 @@ impl Controller {
                 jdqd.fixed_rows::<3>(0) + jdqd.fixed_rows::<3>(3).cross(&r) + w.cross(&w.cross(&r));
             jdqd.fixed_rows_mut::<3>(0).copy_from(&a_lin);
         }
+        self.fill_redundant_terms(q, qd, &r);
+        let twist = self.redundant.as_ref().map_or(J * qd6, |red| red.twist());
         Terms {
             J,
             D,
@@ -48,7 +50,33 @@ impl Controller {
             R_WT: x_wt.rot,
             p_S: x_ws.pos,
             R_WS: x_ws.rot,
-            twist: J * qd6,
+            twist,
+        }
+    }
+
+    /// The terms over every free joint when more than six are free (`redundant`), from the
+    /// pass `model_terms` made: J of the control point `r` (W) from T, D̂, Ĉq̇ + φ̂, F̂_v q̇.
+    fn fill_redundant_terms(&mut self, q: &[Real], qd: &[Real], r: &V3) {
+        let Some(red) = &mut self.redundant else {
+            return;
+        };
+        let d = &self.data;
+        for (c, &k) in red.free.iter().enumerate() {
+            let w = V3::new(d.jacobian[(3, k)], d.jacobian[(4, k)], d.jacobian[(5, k)]);
+            // v_F = v_T + ω × r
+            let v =
+                V3::new(d.jacobian[(0, k)], d.jacobian[(1, k)], d.jacobian[(2, k)]) + w.cross(r);
+            for row in 0..3 {
+                red.j[(row, c)] = v[row];
+                red.j[(row + 3, c)] = w[row];
+            }
+            for (c2, &k2) in red.free.iter().enumerate() {
+                red.d[(c, c2)] = d.mass_matrix[(k, k2)];
+            }
+            red.bias[c] = d.tau[k];
+            red.fric[c] = self.fric[k];
+            red.q[c] = q[k];
+            red.qd[c] = qd[k];
         }
     }
 

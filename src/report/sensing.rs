@@ -205,10 +205,11 @@ impl SensingStats {
                 .map(|(k, a)| (k.to_string(), a.stat()))
                 .collect(),
             stroke_m: self.stroke.stat(),
+            // axes without a finite estimate (none with more than six free joints) left out
             estimate_C: WRENCH
                 .iter()
                 .zip(&self.est)
-                .map(|(k, a)| (k.to_string(), a.stat()))
+                .filter_map(|(k, a)| Some((k.to_string(), a.stat_if_any()?)))
                 .collect(),
             estimate_force_y_mean_n: self.est_fy_sum / self.samples as Real,
             estimate_lag_s: self.est_lag.lag_s(),

@@ -1,6 +1,7 @@
 //! The simulation: building a run from a scenario ([`setup`]) and the loop (plant step,
 //! sensor sample, controller update, apply command, trace push).
 pub mod fixtures;
+mod joints;
 pub mod run;
 pub mod run_start;
 pub mod setup;

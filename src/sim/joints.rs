@@ -1,0 +1,160 @@
+//! The setup's joints: which are locked, where they start (within their limits), and the
+//! solve that places the segment in its slot (`robot.place_at_slot`).
+use super::setup::SetupError;
+use crate::model::RobotModel;
+use crate::scenario::Scenario;
+use crate::scene::Sector;
+use nalgebra::Vector3;
+use std::path::Path;
+
+/// The joints `robot.locked_joints` names (model indices), or by default the first when the
+/// robot has more than six; at least six must stay free (more: the null space holds the
+/// posture, `control::redundant`).
+pub fn locked_joints(sc: &Scenario, m: &RobotModel, urdf: &Path) -> Result<Vec<usize>, SetupError> {
+    let names = || {
+        m.joints
+            .iter()
+            .map(|j| j.name.as_str())
+            .collect::<Vec<_>>()
+            .join(", ")
+    };
+    let locked: Vec<usize> = match &sc.robot.locked_joints {
+        None => (m.nq() > 6).then_some(0).into_iter().collect(),
+        Some(list) => {
+            list.iter()
+                .map(|n| {
+                    m.joints.iter().position(|j| &j.name == n).ok_or_else(|| {
+                        SetupError::UnknownJoint {
+                            file: sc.file.clone(),
+                            urdf: urdf.into(),
+                            joint: n.clone(),
+                            movable: names(),
+                        }
+                    })
+                })
+                .collect::<Result<_, _>>()?
+        }
+    };
+    let free = (0..m.nq()).filter(|k| !locked.contains(k)).count();
+    if free < 6 {
+        return Err(SetupError::JointCount {
+            file: sc.file.clone(),
+            urdf: urdf.into(),
+            n: m.nq(),
+            free,
+            locked: locked
+                .iter()
+                .map(|&k| m.joints[k].name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+        });
+    }
+    Ok(locked)
+}
+
+/// The start configuration: `q0_rad` for the first joint, `q_start` for the others.
+pub fn start_q(sc: &Scenario, m: &RobotModel, urdf: &Path) -> Result<Vec<crate::Real>, SetupError> {
+    let n = m.nq().saturating_sub(1);
+    if sc.robot.q_start.len() != n {
+        return Err(SetupError::StartLength {
+            file: sc.file.clone(),
+            urdf: urdf.into(),
+            given: sc.robot.q_start.len(),
+            n,
+            names: m
+                .joints
+                .iter()
+                .skip(1)
+                .map(|j| j.name.as_str())
+                .collect::<Vec<_>>()
+                .join(", "),
+        });
+    }
+    let mut q = vec![sc.robot.q0_rad];
+    q.extend_from_slice(&sc.robot.q_start);
+    Ok(q)
+}
+
+/// The free joints' start values within their URDF limits.
+pub(super) fn check_start_limits(
+    sc: &Scenario,
+    m: &RobotModel,
+    q: &[crate::Real],
+    locked: &[usize],
+) -> Result<(), SetupError> {
+    for (k, jt) in m.joints.iter().enumerate() {
+        if locked.contains(&k) || jt.lower > jt.upper {
+            continue;
+        }
+        if q[k] < jt.lower - 1e-9 || q[k] > jt.upper + 1e-9 {
+            return Err(SetupError::StartOutside {
+                file: sc.file.clone(),
+                joint: jt.name.clone(),
+                q: q[k],
+                lower: jt.lower,
+                upper: jt.upper,
+            });
+        }
+    }
+    Ok(())
+}
+
+/// `robot.place_at_slot`: Newton on the free joints (from `q`) until the segment frame T has
+/// its centre of gravity at the sector's `x_c` from the tunnel axis on the slot's centre
+/// line (angle q0), axes radial/axial/tangential, at the axial position it starts at.
+pub(super) fn place_at_slot(
+    m: &RobotModel,
+    sc: &Scenario,
+    frame: usize,
+    q: &[crate::Real],
+    locked: &[usize],
+) -> Result<Vec<crate::Real>, SetupError> {
+    use crate::dynamics::{jacobian, kinematics, DynData};
+    use nalgebra::{DMatrix, DVector, Matrix3, Rotation3, UnitQuaternion};
+    let fail = |why: String| SetupError::Unreachable {
+        file: sc.file.clone(),
+        why,
+    };
+    let mut q = q.to_vec();
+    let mut d = DynData::new(m);
+    kinematics::forward_kinematics(m, &mut d, &q);
+    let y0 = kinematics::frame_pose(m, &d, frame).pos.y;
+    let x = crate::scene::around(sc.robot.q0_rad);
+    let x_c = Sector::from_segment(&sc.segment).x_c();
+    let target_p = x * x_c + Vector3::y() * y0;
+    let target_R = Matrix3::from_columns(&[x, Vector3::y(), x.cross(&Vector3::y())]);
+    let target_q =
+        UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(target_R));
+    let free: Vec<usize> = (0..m.nq()).filter(|k| !locked.contains(k)).collect();
+    for _ in 0..100 {
+        let j = jacobian::frame_jacobian(m, &mut d, &q, frame).clone();
+        let x_wt = kinematics::frame_pose(m, &d, frame);
+        let cur = UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(x_wt.rot));
+        let e_o = (target_q * cur.inverse()).scaled_axis();
+        let e_p = target_p - x_wt.pos;
+        let e = DVector::from_column_slice(&[e_p.x, e_p.y, e_p.z, e_o.x, e_o.y, e_o.z]);
+        if e.norm() < 1e-12 {
+            for &k in &free {
+                let jt = &m.joints[k];
+                if q[k] < jt.lower || q[k] > jt.upper {
+                    return Err(fail(format!(
+                        "joint {} would start at {:.4}, outside its limits [{}, {}]",
+                        jt.name, q[k], jt.lower, jt.upper
+                    )));
+                }
+            }
+            return Ok(q);
+        }
+        let jf = DMatrix::from_fn(6, free.len(), |r, c| j[(r, free[c])]);
+        let dq = jf
+            .svd(true, true)
+            .solve(&e, 1e-9)
+            .map_err(|e| fail(e.to_string()))?;
+        for (c, &k) in free.iter().enumerate() {
+            q[k] += dq[c];
+        }
+    }
+    Err(fail(format!(
+        "no joint configuration puts its centre of gravity {x_c:.3} m from the tunnel axis"
+    )))
+}
