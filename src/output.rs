@@ -167,16 +167,24 @@ impl RunDir {
     }
 
     /// Writes the scenario copy `scenario.toml` that replays read: the resolved scenario
-    /// (overrides, seed and contact mode applied) with its `urdf` made relative to this
-    /// directory (absolute when no relative path exists), so `erector run DIR/scenario.toml`
-    /// runs it again.
+    /// (overrides, seed and contact mode applied) with its `urdf` and `robot.package_paths`
+    /// made relative to this directory (absolute when no relative path exists), so `erector
+    /// run DIR/scenario.toml` runs it again.
     pub fn write_scenario(&self, sc: &Scenario, urdf: &Path) -> Result<()> {
         let mut copy = sc.clone();
-        copy.urdf = crate::scenario::relative_to(urdf, &self.path)
-            .or_else(|| std::fs::canonicalize(urdf).ok())
-            .unwrap_or_else(|| urdf.to_path_buf())
-            .to_string_lossy()
-            .into_owned();
+        let here = |p: &Path| {
+            crate::scenario::relative_to(p, &self.path)
+                .or_else(|| std::fs::canonicalize(p).ok())
+                .unwrap_or_else(|| p.to_path_buf())
+                .to_string_lossy()
+                .into_owned()
+        };
+        copy.urdf = here(urdf);
+        // the package roots the run searched (the scenario's, then --package-path), so that
+        // the replay finds the same meshes
+        let cli = crate::model::mesh::cli_package_dirs();
+        let dirs = sc.robot.package_dirs.iter().chain(cli);
+        copy.robot.package_paths = dirs.map(|d| here(d)).collect();
         let body = toml::to_string(&copy).map_err(|e| {
             Error::io(
                 self.path.join("scenario.toml"),

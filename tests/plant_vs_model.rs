@@ -348,6 +348,21 @@ fn engine_loads_semidefinite_fixed_links_and_matches_the_model() {
     }
 }
 
+/// Issue 17: the third-party-style robot of `tests/urdf/pkg/my_erector` (collision meshes by
+/// `package://` and a relative path, STL and OBJ, scaled) loads into the engine with its mesh
+/// colliders, which carry no mass: q̈ from rest equals the model's (5e-5 as above).
+#[test]
+fn a_robot_with_mesh_colliders_loads_into_the_engine_and_matches_the_model() {
+    let root = env!("CARGO_MANIFEST_DIR");
+    let opts = model::LoadOptions {
+        package_dirs: vec![format!("{root}/tests/urdf/pkg").into()],
+        ..Default::default()
+    };
+    let path = format!("{root}/tests/urdf/pkg/my_erector/urdf/my_erector.urdf");
+    let m = RobotModel::from_file_with(path, &opts).unwrap();
+    assert_engine_step_matches_model(&m, &[0.4, -0.7], &[6.0, -3.0]);
+}
+
 /// The engine's q̈ over one step from rest at `q` with efforts `tau` (no joint locked, no
 /// damping) equals D⁻¹(τ − φ) of the model, relative 5e-5 (as above).
 fn assert_engine_step_matches_model(m: &RobotModel, q: &[f64], tau: &[f64]) {

@@ -23,6 +23,11 @@ use clap::{Parser, Subcommand};
 pub struct Cli {
     #[command(subcommand)]
     pub command: Command,
+    /// A directory holding the URDF's `package://NAME/...` packages (NAME a directory in
+    /// it), searched after a scenario's `robot.package_paths` and before ROS_PACKAGE_PATH
+    /// (repeatable; any command that loads a robot).
+    #[arg(long = "package-path", global = true, value_name = "DIR")]
+    pub package_path: Vec<std::path::PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -73,6 +78,15 @@ pub enum Command {
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
+    let mut dirs = Vec::new();
+    for d in &cli.package_path {
+        // absolute, so that a run's scenario copy names them from its own directory
+        let abs = std::fs::canonicalize(d).ok().filter(|p| p.is_dir());
+        dirs.push(abs.ok_or_else(|| {
+            crate::error::Error::Input(format!("--package-path {}: not a directory", d.display()))
+        })?);
+    }
+    crate::model::mesh::set_cli_package_dirs(dirs);
     match cli.command {
         Command::Model(c) => model::run(c),
         Command::Run(a) => run::run(a),

@@ -125,8 +125,21 @@ pub fn run(cmd: ModelCmd) -> anyhow::Result<()> {
     match cmd {
         ModelCmd::Check { urdf } => {
             let m = load(&urdf)?;
+            let meshes: Vec<usize> = (m.description.links.iter())
+                .flat_map(|l| &l.collision)
+                .filter_map(|c| match &c.shape {
+                    crate::model::Shape::Mesh(mesh) => Some(mesh.triangles.len()),
+                    _ => None,
+                })
+                .collect();
+            let read = if meshes.is_empty() {
+                String::new()
+            } else {
+                let t: usize = meshes.iter().sum();
+                format!(", {} collision meshes ({t} triangles)", meshes.len())
+            };
             println!(
-                "{}: ok, robot '{}', {} movable joints ({}), {} links",
+                "{}: ok, robot '{}', {} movable joints ({}), {} links{read}",
                 urdf.display(),
                 m.name,
                 m.nq(),

@@ -33,10 +33,17 @@ pub fn require_rerun(dir: &Path) -> anyhow::Result<()> {
 /// Loads every run in `dir` (one, or a compare's two), each trace thinned to about
 /// `max_rows` rows.
 pub fn load_runs(dir: &Path, max_rows: usize) -> anyhow::Result<Vec<Replay>> {
-    replay::run_dirs(dir)?
+    let runs: Vec<Replay> = replay::run_dirs(dir)?
         .iter()
         .map(|(label, d)| Replay::load_at_most(label, d, max_rows))
-        .collect()
+        .collect::<anyhow::Result<_>>()?;
+    // a compare's two runs share the URDF: its notes once
+    if let Some(r) = runs.first() {
+        for n in &r.scene.notes {
+            eprintln!("{}: {n}", r.scene.urdf.display());
+        }
+    }
+    Ok(runs)
 }
 
 /// Rows a still's curves and phases are drawn from: 20 000 (under 30 MB of trace; the curves

@@ -66,6 +66,13 @@ pub enum UrdfIssue {
     NonFiniteLink { link: String, what: &'static str },
     #[error("link '{link}' (moved by joint '{joint}') has no mass: a moving body needs mass > 0")]
     MasslessBody { link: String, joint: String },
+    #[error("link '{link}': mesh '{filename}': {issue}")]
+    Mesh {
+        link: String,
+        filename: String,
+        /// Boxed: keeps every model error small (clippy's `result_large_err`).
+        issue: Box<super::MeshIssue>,
+    },
     #[error("frame '{0}' is not a link of this robot")]
     MissingFrame(String),
 }

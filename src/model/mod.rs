@@ -11,11 +11,13 @@
 //! Joint `i` (in URDF order, parents before children) moves body `i + 1`. The body frame is
 //! the child link frame of its joint, so the joint axis is constant in it.
 pub mod error;
+pub mod mesh;
 mod payload;
 pub mod perturb;
 mod urdf;
 
 pub use error::{ModelError, UrdfIssue};
+pub use mesh::{LoadOptions, MeshIssue, MeshShape};
 pub use urdf::{check_inertia, parse_urdf, principal_moments, read_urdf};
 
 use crate::Real;
@@ -42,8 +44,11 @@ pub struct LinkSpec {
     pub com: Vector3<Real>,
     /// Rotational inertia about the COM, in link-frame axes (kg m^2), symmetric.
     pub inertia: Matrix3<Real>,
-    /// `<collision>` elements, in file order (the plant's colliders, the replay's meshes).
+    /// `<collision>` elements, in file order (the plant's colliders; the replay draws them
+    /// where the link has no `<visual>`). None for a link in `ignore_collisions`.
     pub collision: Vec<Collision>,
+    /// `<visual>` elements, in file order (the replay's drawing only).
+    pub visual: Vec<Visual>,
 }
 
 /// A URDF geometry, in the units and axes of the URDF (cylinders and capsules along the
@@ -64,10 +69,8 @@ pub enum Shape {
     Sphere {
         radius: Real,
     },
-    /// A mesh file as the URDF names it (not read yet: such a collision is skipped).
-    Mesh {
-        filename: String,
-    },
+    /// A mesh file, read at load ([`mesh`]): shared, since models are cloned per run.
+    Mesh(std::sync::Arc<MeshShape>),
 }
 
 /// One `<collision>`: a shape placed by `origin` in its link's frame.
@@ -75,6 +78,25 @@ pub enum Shape {
 pub struct Collision {
     pub origin: Iso,
     pub shape: Shape,
+}
+
+/// One `<visual>`: what the replay draws for its link.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Visual {
+    pub origin: Iso,
+    pub geometry: VisualGeometry,
+}
+
+/// A visual's geometry: a primitive, or a mesh file resolved at load but read only by the
+/// replay (a run never needs it: a visual-only format or a missing file stops no run).
+#[derive(Debug, Clone, PartialEq)]
+pub enum VisualGeometry {
+    Shape(Shape),
+    Mesh {
+        filename: String,
+        path: Result<std::path::PathBuf, MeshIssue>,
+        scale: Vector3<Real>,
+    },
 }
 
 /// One URDF joint.
@@ -183,10 +205,20 @@ pub fn add_mass(acc: &mut Body, mass: Real, com: &Vector3<Real>, inertia: &Matri
 }
 
 impl RobotModel {
-    /// Reads and validates a URDF file.
+    /// Reads and validates a URDF file, its meshes found from its directory, the
+    /// `--package-path` directories and `ROS_PACKAGE_PATH`.
     pub fn from_file(path: impl AsRef<Path>) -> Result<Self, ModelError> {
-        let robot = read_urdf(path.as_ref())?;
-        Self::from_urdf(&robot).map_err(|e| e.in_file(path.as_ref()))
+        Self::from_file_with(path, &LoadOptions::default())
+    }
+
+    /// As [`RobotModel::from_file`] with the package roots and ignored links of `opts`
+    /// (`opts.urdf_dir` defaults to the file's directory).
+    pub fn from_file_with(path: impl AsRef<Path>, opts: &LoadOptions) -> Result<Self, ModelError> {
+        let path = path.as_ref();
+        let robot = read_urdf(path)?;
+        let desc = RobotDescription::from_urdf_with(&robot, &opts.for_file(path))
+            .map_err(|e| e.in_file(path))?;
+        Self::compile(desc).map_err(|e| e.in_file(path))
     }
 
     pub fn from_urdf(robot: &urdf_rs::Robot) -> Result<Self, ModelError> {

@@ -1,16 +1,15 @@
 //! Reading a URDF (urdf-rs) into a validated [`RobotDescription`]: every link's inertial and
 //! collision geometry, every joint's kind, origin, axis, limits and damping, joints sorted
 //! parents first. Errors name the link or joint ([`UrdfIssue`]).
+use super::mesh::{self, LoadOptions};
 use super::Iso;
-use super::{
-    Collision, JointKind, JointSpec, LinkSpec, ModelError, RobotDescription, Shape, UrdfIssue,
-};
+use super::{JointKind, JointSpec, LinkSpec, ModelError, RobotDescription, UrdfIssue};
 use crate::Real;
 use nalgebra::{Matrix3, SymmetricEigen, Translation3, UnitQuaternion, Vector3};
 use std::collections::HashMap;
 use std::path::Path;
 
-fn iso_from_pose(p: &urdf_rs::Pose) -> Iso {
+pub(super) fn iso_from_pose(p: &urdf_rs::Pose) -> Iso {
     let [x, y, z] = p.xyz.0;
     let [r, pi, ya] = p.rpy.0;
     // URDF rpy: fixed-axis roll about x, then pitch about y, then yaw about z: R = Rz Ry Rx.
@@ -71,8 +70,14 @@ fn finite3(v: &[f64; 3]) -> bool {
 }
 
 impl RobotDescription {
-    /// Validates a parsed URDF and sorts its joints parents first.
+    /// Validates a parsed URDF and sorts its joints parents first; relative mesh paths are
+    /// relative to the working directory (see [`RobotDescription::from_urdf_with`]).
     pub fn from_urdf(robot: &urdf_rs::Robot) -> Result<Self, ModelError> {
+        Self::from_urdf_with(robot, &LoadOptions::default())
+    }
+
+    /// As [`RobotDescription::from_urdf`], meshes found and links left out as `opts` says.
+    pub fn from_urdf_with(robot: &urdf_rs::Robot, opts: &LoadOptions) -> Result<Self, ModelError> {
         let e = ModelError::new;
         if robot.links.is_empty() {
             return Err(e(UrdfIssue::NoLinks));
@@ -83,7 +88,7 @@ impl RobotDescription {
             if index.insert(l.name.as_str(), links.len()).is_some() {
                 return Err(e(UrdfIssue::DuplicateLink(l.name.clone())));
             }
-            links.push(link_spec(l)?);
+            links.push(link_spec(l, opts)?);
         }
         let mut joint_names: HashMap<&str, ()> = HashMap::new();
         let mut child_of: Vec<Option<usize>> = vec![None; links.len()];
@@ -124,8 +129,9 @@ impl RobotDescription {
     }
 }
 
-/// One link: its inertial (the tensor turned by `<inertial><origin rpy>`) and collisions.
-fn link_spec(l: &urdf_rs::Link) -> Result<LinkSpec, ModelError> {
+/// One link: its inertial (the tensor turned by `<inertial><origin rpy>`), collisions (their
+/// meshes read) and visuals.
+fn link_spec(l: &urdf_rs::Link, opts: &LoadOptions) -> Result<LinkSpec, ModelError> {
     let e = ModelError::new;
     let inl = &l.inertial;
     let mass = inl.mass.value;
@@ -152,42 +158,15 @@ fn link_spec(l: &urdf_rs::Link) -> Result<LinkSpec, ModelError> {
     // a link's own inertia may be semidefinite (a point-mass frame, a thin rod); the body it
     // merges into is checked positive definite when it moves (`RobotModel::compile`)
     check_inertia_with(&l.name, &inertia, true).map_err(e)?;
-    let collision = l
-        .collision
-        .iter()
-        .map(|c| Collision {
-            origin: iso_from_pose(&c.origin),
-            shape: shape(&c.geometry),
-        })
-        .collect();
+    let (collision, visual) = mesh::link_geometry(l, opts)?;
     Ok(LinkSpec {
         name: l.name.clone(),
         mass,
         com: x_li.translation.vector,
         inertia,
         collision,
+        visual,
     })
-}
-
-fn shape(g: &urdf_rs::Geometry) -> Shape {
-    use urdf_rs::Geometry as G;
-    match g {
-        G::Box { size } => Shape::Box {
-            size: Vector3::from(size.0),
-        },
-        G::Cylinder { radius, length } => Shape::Cylinder {
-            radius: *radius,
-            length: *length,
-        },
-        G::Capsule { radius, length } => Shape::Capsule {
-            radius: *radius,
-            length: *length,
-        },
-        G::Sphere { radius } => Shape::Sphere { radius: *radius },
-        G::Mesh { filename, .. } => Shape::Mesh {
-            filename: filename.clone(),
-        },
-    }
 }
 
 /// One joint: kind, origin, unit axis, limits (continuous: ±inf), effort, velocity, damping.

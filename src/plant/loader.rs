@@ -45,23 +45,40 @@ pub fn mass_properties(mass: Real, com: &Vector3<Real>, inertia: &Matrix3<Real>)
     )
 }
 
-/// A parry shape for a URDF shape, and the turn from the URDF's axes to parry's.
-fn collider_shape(s: &Shape) -> Option<(SharedShape, Iso)> {
+/// A parry shape for a URDF shape, and the turn from the URDF's axes to parry's. A mesh is
+/// a triangle mesh with parry's internal-edge fix (contact normals across the edges between
+/// a flat face's triangles are the face's, as for the segment), one-sided where it is a
+/// closed solid, two-sided (contacts from either side kept) where it is open.
+pub fn collider_shape(s: &Shape) -> (SharedShape, Iso) {
     let half_pi_x = Iso::rotation(Vector3::x() * std::f64::consts::FRAC_PI_2);
     match s {
-        Shape::Box { size } => Some((
+        Shape::Box { size } => (
             SharedShape::cuboid(size[0] / 2.0, size[1] / 2.0, size[2] / 2.0),
             Iso::identity(),
-        )),
+        ),
         // URDF cylinders and capsules run along local z; parry's along local y
         Shape::Cylinder { radius, length } => {
-            Some((SharedShape::cylinder(length / 2.0, *radius), half_pi_x))
+            (SharedShape::cylinder(length / 2.0, *radius), half_pi_x)
         }
         Shape::Capsule { radius, length } => {
-            Some((SharedShape::capsule_y(length / 2.0, *radius), half_pi_x))
+            (SharedShape::capsule_y(length / 2.0, *radius), half_pi_x)
         }
-        Shape::Sphere { radius } => Some((SharedShape::ball(*radius), Iso::identity())),
-        Shape::Mesh { .. } => None,
+        Shape::Sphere { radius } => (SharedShape::ball(*radius), Iso::identity()),
+        Shape::Mesh(m) => {
+            let v = m
+                .vertices
+                .iter()
+                .map(|p| Vector::new(p.x, p.y, p.z))
+                .collect();
+            let flags = if m.closed {
+                TriMeshFlags::ORIENTED | TriMeshFlags::FIX_INTERNAL_EDGES
+            } else {
+                TriMeshFlags::FIX_INTERNAL_EDGES_TWO_SIDED
+            };
+            let shape = SharedShape::trimesh_with_flags(v, m.triangles.clone(), flags)
+                .expect("the model keeps only meshes with triangles");
+            (shape, Iso::identity())
+        }
     }
 }
 
@@ -170,9 +187,7 @@ pub(super) fn insert_colliders(
 ) {
     for (l, link) in desc.links.iter().enumerate() {
         for c in &link.collision {
-            let Some((shape, local)) = collider_shape(&c.shape) else {
-                continue;
-            };
+            let (shape, local) = collider_shape(&c.shape);
             let x = plan.x_in[l] * c.origin * local;
             let col = ColliderBuilder::new(shape)
                 .density(0.0)

@@ -17,7 +17,7 @@ mod probes;
 pub mod world;
 
 pub use contact::{normal_force, switching, ContactSource};
-pub use loader::mass_properties;
+pub use loader::{collider_shape, mass_properties};
 pub use multibody::Multibody;
 
 use crate::model::{Iso, RobotModel};

@@ -1,5 +1,6 @@
 //! Meshes for drawing: convex planar polygons (boxes, cylinders, spheres, the segment
-//! sector) in the frame of whatever they belong to, and the links' collision shapes.
+//! sector, a URDF mesh's triangles) in the frame of whatever they belong to, and the links'
+//! visual or collision shapes.
 use crate::model::Iso;
 use crate::scene::Sector;
 use crate::Real;
@@ -199,7 +200,7 @@ pub fn sector_mesh(s: &Sector, pieces: usize) -> Mesh {
     m
 }
 
-/// One URDF `<collision>` shape as a mesh in its link's frame.
+/// One URDF `<visual>` or `<collision>` shape as a mesh in its link's frame.
 pub struct LinkShape {
     /// URDF link index (= frame index of the model).
     pub link: usize,
@@ -207,28 +208,86 @@ pub struct LinkShape {
     pub mesh: Mesh,
 }
 
-/// The links' collision shapes (as the plant's colliders are made from them), as meshes.
-pub fn link_shapes(desc: &crate::model::RobotDescription) -> Vec<LinkShape> {
+/// A primitive URDF shape (or a read mesh) as a drawing mesh in its own frame.
+fn shape_mesh(s: &crate::model::Shape) -> Mesh {
     use crate::model::Shape;
-    let mut out = Vec::new();
-    for (l, link) in desc.links.iter().enumerate() {
-        for c in &link.collision {
-            let mesh = match &c.shape {
-                Shape::Box { size } => box_mesh(&(size * 0.5)),
-                Shape::Cylinder { radius, length } => cylinder_mesh(*radius, length / 2.0, 24),
-                // drawn as its cylinder with the caps' length
-                Shape::Capsule { radius, length } => {
-                    cylinder_mesh(*radius, length / 2.0 + radius, 24)
-                }
-                Shape::Sphere { radius } => sphere_mesh(*radius, 8),
-                Shape::Mesh { .. } => continue,
-            };
-            out.push(LinkShape {
-                link: l,
-                name: link.name.clone(),
-                mesh: mesh.transformed(&c.origin),
-            });
-        }
+    match s {
+        Shape::Box { size } => box_mesh(&(size * 0.5)),
+        Shape::Cylinder { radius, length } => cylinder_mesh(*radius, length / 2.0, 24),
+        // drawn as its cylinder with the caps' length
+        Shape::Capsule { radius, length } => cylinder_mesh(*radius, length / 2.0 + radius, 24),
+        Shape::Sphere { radius } => sphere_mesh(*radius, 8),
+        Shape::Mesh(m) => triangles_mesh(m),
     }
-    out
+}
+
+/// A read URDF mesh as triangle faces.
+fn triangles_mesh(m: &crate::model::MeshShape) -> Mesh {
+    Mesh {
+        vertices: m.vertices.iter().map(|p| p.coords).collect(),
+        faces: m
+            .triangles
+            .iter()
+            .map(|t| t.iter().map(|&i| i as usize).collect())
+            .collect(),
+    }
+}
+
+/// A link's `<visual>` elements as meshes, their mesh files read now; the first that
+/// cannot be read is the error.
+fn visual_meshes(link: &crate::model::LinkSpec) -> Result<Vec<Mesh>, String> {
+    use crate::model::VisualGeometry;
+    link.visual
+        .iter()
+        .map(|v| {
+            let mesh = match &v.geometry {
+                VisualGeometry::Shape(s) => shape_mesh(s),
+                VisualGeometry::Mesh {
+                    filename,
+                    path,
+                    scale,
+                } => {
+                    let read = path
+                        .clone()
+                        .and_then(|p| crate::model::mesh::read(filename, &p, scale));
+                    let m = read.map_err(|e| format!("visual mesh '{filename}': {e}"))?;
+                    triangles_mesh(&m)
+                }
+            };
+            Ok(mesh.transformed(&v.origin))
+        })
+        .collect()
+}
+
+/// What the replay draws of each link: its `<visual>` elements (as RViz does), else its
+/// collision shapes (as the plant's colliders are made from them). A link whose visual mesh
+/// cannot be read is drawn by its collisions; the second value says so, one line a link.
+pub fn link_shapes(desc: &crate::model::RobotDescription) -> (Vec<LinkShape>, Vec<String>) {
+    let mut out = Vec::new();
+    let mut notes = Vec::new();
+    for (l, link) in desc.links.iter().enumerate() {
+        let visual = match visual_meshes(link) {
+            Ok(v) => v,
+            Err(why) => {
+                notes.push(format!(
+                    "link '{}': {why}; drawn by its collision shapes",
+                    link.name
+                ));
+                Vec::new()
+            }
+        };
+        let meshes = if visual.is_empty() {
+            let c = link.collision.iter();
+            c.map(|c| shape_mesh(&c.shape).transformed(&c.origin))
+                .collect()
+        } else {
+            visual
+        };
+        out.extend(meshes.into_iter().map(|mesh| LinkShape {
+            link: l,
+            name: link.name.clone(),
+            mesh,
+        }));
+    }
+    (out, notes)
 }

@@ -4,7 +4,7 @@
 //!
 //! Where everything comes from (nothing is re-simulated):
 //! - `DIR/scenario.toml`, the resolved scenario `run` and `compare` write next to the trace
-//!   (its `urdf` relative to `DIR`): the URDF (the erector's `<collision>` shapes, the model
+//!   (its `urdf` relative to `DIR`): the URDF (the erector's `<visual>` shapes, else its `<collision>` ones; the model
 //!   for forward kinematics), and through [`crate::scene::Layout`], the same geometry code
 //!   the plant is built from, the segment sector, the ring (its pieces at their built,
 //!   misaligned pose) and the thrust cylinders (their stroke-0 tip positions);
@@ -127,8 +127,13 @@ pub struct Scene {
     /// The run's `scenario_hash` (from its summary.json; else the copy's own hash).
     pub scenario_hash: String,
     pub model: RobotModel,
+    /// The URDF the model was read from.
+    pub urdf: PathBuf,
     pub link_names: Vec<String>,
     pub link_shapes: Vec<LinkShape>,
+    /// Links drawn otherwise than their URDF says (a visual mesh that cannot be read), one
+    /// line each, for the command to print.
+    pub notes: Vec<String>,
     pub segment_frame: usize,
     pub sector: Sector,
     pub pieces: usize,
@@ -158,11 +163,11 @@ impl Replay {
         let crate::sim::RunStart {
             sc,
             sc_path,
+            urdf,
             model,
             segment_frame,
             X_WT0,
             layout,
-            ..
         } = crate::sim::RunStart::of(dir)?;
         let trace = Trace::read_at_most(&dir.join("trace.csv"), max_rows)?;
         let n_tips = trace.n_tips();
@@ -193,6 +198,7 @@ impl Replay {
                 }),
             })
             .collect();
+        let (link_shapes, notes) = mesh::link_shapes(&model.description);
         let scene = Scene {
             label: label.into(),
             dir: dir.into(),
@@ -202,7 +208,9 @@ impl Replay {
                 .iter()
                 .map(|l| l.name.clone())
                 .collect(),
-            link_shapes: mesh::link_shapes(&model.description),
+            link_shapes,
+            notes,
+            urdf,
             segment_frame,
             sector: layout.sector,
             pieces: layout.pieces,

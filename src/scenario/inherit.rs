@@ -83,19 +83,35 @@ fn with_base(
         .map_err(|e| toml_error(&base_text, &base_file, &e))?;
     refuse_sweep(&base_table, &base_file)?;
     let mut merged = with_base(&base_text, base_table, &base_file, chain)?;
-    if !own.contains_key("urdf") {
-        // the base's URDF is relative to the base's file: rewritten relative to this one
-        let urdf = merged
-            .get("urdf")
-            .and_then(|v| v.as_str().map(String::from))
-            .unwrap_or_else(|| super::default_urdf());
-        let at = base_file.parent().unwrap_or(Path::new(".")).join(&urdf);
-        let rel = if Path::new(&urdf).is_absolute() {
-            PathBuf::from(&urdf)
+    // the base's paths are relative to the base's file: rewritten relative to this one
+    let rebase = |p: &str| {
+        let at = base_file.parent().unwrap_or(Path::new(".")).join(p);
+        let rel = if Path::new(p).is_absolute() {
+            PathBuf::from(p)
         } else {
             super::load::relative_to(&at, dir).unwrap_or_else(|| canonical(&at))
         };
-        merged.insert("urdf".into(), rel.to_string_lossy().into_owned().into());
+        toml::Value::from(rel.to_string_lossy().into_owned())
+    };
+    if !own.contains_key("urdf") {
+        let urdf = merged
+            .get("urdf")
+            .and_then(|v| v.as_str().map(String::from))
+            .unwrap_or_else(super::default_urdf);
+        merged.insert("urdf".into(), rebase(&urdf));
+    }
+    let own_packages = own
+        .get("robot")
+        .and_then(|r| r.as_table())
+        .is_some_and(|r| r.contains_key("package_paths"));
+    if let (false, Some(toml::Value::Table(robot))) = (own_packages, merged.get_mut("robot")) {
+        if let Some(toml::Value::Array(paths)) = robot.get_mut("package_paths") {
+            for p in paths.iter_mut() {
+                if let Some(s) = p.as_str().map(String::from) {
+                    *p = rebase(&s);
+                }
+            }
+        }
     }
     merge(&mut merged, own);
     Ok(merged)

@@ -113,6 +113,7 @@ fn key_at(text: &str, line: usize) -> Option<String> {
 pub fn parse_scenario(text: &str, file: &Path) -> Result<Scenario, ScenarioError> {
     let mut sc: Scenario = toml::from_str(text).map_err(|e| toml_error(text, file, &e))?;
     sc.resolve_derived();
+    sc.robot.resolve_package_paths(file);
     validate(&sc, file)?;
     Ok(sc)
 }
@@ -146,6 +147,7 @@ pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioE
             .map_err(|e: toml::de::Error| err(path, format!("with its base: {}", e.message())))?,
     };
     sc.resolve_derived();
+    sc.robot.resolve_package_paths(path);
     if !sets.is_empty() {
         sc = apply_sets(&sc, sets, path)?;
     } else {
@@ -239,6 +241,12 @@ pub fn apply_sets_as(
     out.resolve_derived();
     validate(&out, file)?;
     out.file = file.into();
+    // package paths an override gives are relative to its file; the others keep theirs
+    if out.robot.package_paths == sc.robot.package_paths {
+        out.robot.package_dirs = sc.robot.package_dirs.clone();
+    } else {
+        out.robot.resolve_package_paths(file);
+    }
     Ok(out)
 }
 
@@ -277,6 +285,8 @@ fn option_key(key: &str) -> bool {
             | "cylinders.spacing_deg"
             | "segment.thickness_m"
             | "robot.place_at_slot"
+            | "robot.package_paths"
+            | "robot.ignore_collisions"
     )
 }
 

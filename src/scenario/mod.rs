@@ -25,8 +25,10 @@ pub use sensorless::*;
 pub use validate::validate;
 
 use crate::model::perturb::PerturbSpec;
+use crate::model::LoadOptions;
 use crate::Real;
 use serde::{Deserialize, Serialize};
+use std::path::Path;
 
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
@@ -194,6 +196,18 @@ pub struct Robot {
     /// Frame names in the URDF.
     pub sensor_link: String,
     pub segment_link: String,
+    /// Directories holding the URDF's `package://NAME/...` packages (NAME a directory in
+    /// one), relative to the scenario file; searched before `--package-path` and
+    /// `ROS_PACKAGE_PATH`.
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub package_paths: Vec<String>,
+    /// Links whose URDF `<collision>` elements the plant leaves out (their meshes not read:
+    /// a missing one there is no error).
+    #[serde(default, skip_serializing_if = "Vec::is_empty")]
+    pub ignore_collisions: Vec<String>,
+    /// `package_paths` resolved against the file that gave them (set by the loader).
+    #[serde(skip)]
+    pub package_dirs: Vec<std::path::PathBuf>,
 }
 
 impl Default for Robot {
@@ -204,6 +218,9 @@ impl Default for Robot {
             place_at_slot: false,
             sensor_link: "sensor".into(),
             segment_link: "segment".into(),
+            package_paths: Vec::new(),
+            ignore_collisions: Vec::new(),
+            package_dirs: Vec::new(),
         }
     }
 }
@@ -272,6 +289,34 @@ pub enum SegmentCollider {
     Trimesh,
     Compound,
     CompoundFixedEdges,
+}
+
+impl Robot {
+    /// `package_paths` resolved against the directory of `file` (the scenario giving them).
+    pub fn resolve_package_paths(&mut self, file: &Path) {
+        let dir = file.parent().unwrap_or(Path::new(""));
+        self.package_dirs = self.package_paths.iter().map(|p| dir.join(p)).collect();
+    }
+
+    /// How the URDF at `urdf` finds its meshes (`package_paths`, each a directory) and which
+    /// links' collisions it leaves out; `file` is the scenario, for the message.
+    pub fn load_options(&self, file: &Path, urdf: &Path) -> Result<LoadOptions, ScenarioError> {
+        for (given, dir) in self.package_paths.iter().zip(&self.package_dirs) {
+            if !dir.is_dir() {
+                let why = format!(
+                    "robot.package_paths: '{given}' ({}) is not a directory",
+                    dir.display()
+                );
+                return Err(load::err(file, why));
+            }
+        }
+        let opts = LoadOptions {
+            urdf_dir: None,
+            package_dirs: self.package_dirs.clone(),
+            ignore_collisions: self.ignore_collisions.clone(),
+        };
+        Ok(opts.for_file(urdf))
+    }
 }
 
 impl Scenario {

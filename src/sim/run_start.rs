@@ -44,7 +44,8 @@ impl RunStart {
         }
         let sc = crate::scenario::load_scenario(&sc_path, &[]).map_err(|e| input(e.to_string()))?;
         let urdf = crate::sim::setup::resolve_urdf(&sc, &sc_path);
-        let model = RobotModel::from_file(&urdf).map_err(|e| input(e.to_string()))?;
+        let opts = (sc.robot.load_options(&sc_path, &urdf)).map_err(|e| input(e.to_string()))?;
+        let model = RobotModel::from_file_with(&urdf, &opts).map_err(|e| input(e.to_string()))?;
         let segment_frame = model
             .frame_id(&sc.robot.segment_link)
             .map_err(|e| input(format!("{}: robot.segment_link: {e}", sc_path.display())))?;

@@ -49,6 +49,8 @@ pub enum SetupError {
     },
     #[error("{file}: robot.sensor_link (sensor.model = \"flange\"): {why}")]
     NotRigid { file: PathBuf, why: String },
+    #[error(transparent)]
+    Scenario(#[from] crate::scenario::ScenarioError),
 }
 
 impl From<SetupError> for crate::error::Error {
@@ -89,7 +91,20 @@ pub fn build(sc: &Scenario, urdf_path: &Path) -> crate::error::Result<Built> {
 /// As [`build`], with the setup's own error type.
 pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
     let robot = model::read_urdf(urdf_path)?;
-    let mut desc = model::RobotDescription::from_urdf(&robot).map_err(|e| e.in_file(urdf_path))?;
+    // named links first: a misspelt one would otherwise surface as its missing mesh
+    for name in &sc.robot.ignore_collisions {
+        if !robot.links.iter().any(|l| &l.name == name) {
+            return Err(SetupError::MissingLink {
+                file: sc.file.clone(),
+                urdf: urdf_path.into(),
+                key: "ignore_collisions",
+                link: name.clone(),
+            });
+        }
+    }
+    let opts = sc.robot.load_options(&sc.file, urdf_path)?;
+    let mut desc =
+        model::RobotDescription::from_urdf_with(&robot, &opts).map_err(|e| e.in_file(urdf_path))?;
     let link_index = |key: &'static str, name: &str| {
         desc.links
             .iter()
