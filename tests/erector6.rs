@@ -151,3 +151,75 @@ fn seven_free_joints_place_the_segment_through_the_null_space() {
         &["scenarios/paper.toml", "controller.force_source", "7"],
     );
 }
+
+/// Every command that takes a scenario or a run works on the second erector: compare (both
+/// contact modes), a 2-run Monte Carlo, a 2-point sweep, plot and the replay's stills, each
+/// to 9 s (ring contact at 8.0 s); exit 0 or 1 (9 s is too short to pass the face criteria),
+/// never 2, and the files each promises.
+#[test]
+fn every_command_works_on_the_second_erector() {
+    let sc = "scenarios/paper_erector6.toml";
+    let short = "sim.t_end_s=9.0";
+    let d = fresh_tmp("erector6", "commands");
+    let ok = |o: &std::process::Output| {
+        assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(o));
+    };
+    let cmp = d.join("compare");
+    ok(&erector(&[
+        "compare",
+        sc,
+        "--quiet",
+        "--set",
+        short,
+        "--out",
+        s(&cmp),
+    ]));
+    assert!(cmp.join("engine/trace.csv").is_file() && cmp.join("analytic/trace.csv").is_file());
+    let mc = d.join("mc");
+    ok(&erector(&[
+        "montecarlo",
+        sc,
+        "--runs",
+        "2",
+        "--jobs",
+        "2",
+        "--quiet",
+        "--set",
+        short,
+        "--out",
+        s(&mc),
+    ]));
+    assert_eq!(
+        String::from_utf8(read(&mc.join("runs.csv")))
+            .unwrap()
+            .lines()
+            .count(),
+        3
+    );
+    let sweep = d.join("sweep.toml");
+    std::fs::create_dir_all(&d).unwrap();
+    std::fs::write(
+        &sweep,
+        format!(
+            "name = \"e6\"\nbase = \"{}/{sc}\"\nset = [\"{short}\"]\n[[param]]\nkey = \"ring.rot_x_rad\"\nvalues = [0.0, 0.05]\n",
+            env!("CARGO_MANIFEST_DIR")
+        ),
+    )
+    .unwrap();
+    let sw = d.join("sw");
+    ok(&erector(&["sweep", s(&sweep), "--quiet", "--out", s(&sw)]));
+    assert_eq!(
+        String::from_utf8(read(&sw.join("runs.csv")))
+            .unwrap()
+            .lines()
+            .count(),
+        3
+    );
+    let run = cmp.join("engine");
+    ok(&erector(&["plot", s(&run)]));
+    assert!(run.join("fig09_position.png").is_file());
+    let stills = d.join("stills");
+    ok(&erector(&["replay", s(&run), "--stills", s(&stills)]));
+    assert!(stills.join("replay_ring.png").is_file());
+    let _ = std::fs::remove_dir_all(&d);
+}
