@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates every committed result (about 15 minutes on 2 cores; results/bench.md: tools/bench_tables.py). Traces are not kept.
+# Regenerates every committed result (about 30 minutes on 2 cores, half of it results/sensorless; results/bench.md: tools/bench_tables.py). Traces are not kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -q
@@ -24,6 +24,7 @@ for v in sweep_variants sweep_variants_doi10k; do
 done
 bash results/convergence/run.sh
 bash results/sensorless/run.sh
+bash results/erector6/run.sh
 find results -name trace.csv -delete
 rm -f results/compare/compare.csv
 python3 tools/readme_tables.py   # the number tables of the READMEs (their prose is by hand)
