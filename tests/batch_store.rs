@@ -234,9 +234,10 @@ fn a_killed_rerun_over_another_seed_leaves_only_the_new_batch() {
 }
 
 /// Case 5, merge: a complete shard set merges; a row with `stable=maybe`, a duplicated row,
-/// a missing shard, the same shard twice, shards of different batches and `--out` onto one
-/// of the inputs are each refused with exit 2 and one line naming the file or shard, and
-/// the input is left as it was. Before: `stable=maybe` and duplicates merged, and `--out`
+/// missing shards (each named), the same shard twice (the same directory or a copy), an
+/// unfinished shard, shards of different batches and `--out` onto one of the inputs are
+/// each refused with exit 2 and one line naming the file or shard, and the input is left as
+/// it was. Before: `stable=maybe` and duplicates merged, and `--out`
 /// onto an input overwrote it.
 #[test]
 fn merge_refuses_what_is_not_one_whole_batch() {
@@ -270,11 +271,54 @@ fn merge_refuses_what_is_not_one_whole_batch() {
     let before = files(&s0);
     refused(&merge(&[&s0, &s1], &s0), &["--out is one of the shards"]);
     assert!(files(&s0) == before, "merge --out onto an input changed it");
-    refused(&merge(&[&s0], &tmp.join("m2")), &["shards 1/2 are missing"]);
+    refused(
+        &merge(&[&s0], &tmp.join("m2")),
+        &["shard 1/2 is missing (not among the 1 given)"],
+    );
+    // of three shards, only shard 0 given: both others named
+    let mut a = mc(&tmp.join("t0"), &["--seed", "5", "--shard", "0/3"]);
+    let k = a.iter().position(|x| x == "12").unwrap();
+    a[k] = "4".into();
+    a.retain(|x| x != "--traces");
+    run_ok(&a);
+    refused(
+        &merge(&[&tmp.join("t0")], &tmp.join("m2")),
+        &["shards 1/3, 2/3 are missing"],
+    );
+    // the same directory twice, and a copy of a shard in another directory
     refused(
         &merge(&[&s0, &s1, &s1], &tmp.join("m3")),
-        &["both are shard 1/2"],
+        &[s(&s1), "given twice (shard 1/2)"],
     );
+    let copy = tmp.join("copy");
+    std::fs::create_dir_all(&copy).unwrap();
+    for f in ["batch.json", "runs.csv", "summary.json"] {
+        std::fs::copy(s1.join(f), copy.join(f)).unwrap();
+    }
+    refused(
+        &merge(&[&s0, &s1, &copy], &tmp.join("m3")),
+        &["s1-5 and ", "copy: both are shard 1/2"],
+    );
+    // shard 1 killed (batch.json, no runs.csv) or stopped (some of its rows): each unfinished
+    // shard named with its file, together with the missing ones
+    std::fs::remove_file(copy.join("runs.csv")).unwrap();
+    refused(
+        &merge(&[&copy], &tmp.join("m3")),
+        &[
+            "shard 0/2 is missing",
+            "copy/runs.csv",
+            "shard 1/2 has not finished",
+            "finish each with --resume, then merge",
+        ],
+    );
+    let csv = String::from_utf8(read(&s1.join("runs.csv"))).unwrap();
+    let cut: Vec<&str> = csv.lines().take(2).collect();
+    std::fs::write(copy.join("runs.csv"), cut.join("\n") + "\n").unwrap();
+    refused(
+        &merge(&[&s0, &copy], &tmp.join("m3")),
+        &["copy/runs.csv: 1 of the 2 runs of shard 1/2: it was stopped"],
+    );
+    assert!(!tmp.join("m2").exists() && !tmp.join("m3").exists());
     refused(
         &merge(&[&s0, &t1], &tmp.join("m4")),
         &["batch.json", "seed 6 where", "not shards of one batch"],

@@ -17,19 +17,22 @@ pub struct MergeArgs {
     pub force: bool,
 }
 
-/// A shard as read: its `batch.json`, the header and rows of its `runs.csv`.
+/// A shard as read: its `batch.json`, its index and count, and, when it has finished, the
+/// header and rows of its `runs.csv` (`Err`: why it has not, naming the file).
 struct Shard {
     dir: PathBuf,
     meta: serde_json::Value,
-    header: String,
-    rows: Vec<(usize, String)>,
+    index: usize,
+    of: usize,
+    rows: std::result::Result<(String, Vec<(usize, String)>), String>,
 }
 
 fn input(msg: String) -> anyhow::Error {
     Error::Input(msg).into()
 }
 
-/// Reads and checks one shard directory: a finished batch, its rows strict and its own.
+/// Reads one shard directory: its `batch.json` (refused when it is not one), then its
+/// `runs.csv`, which must hold exactly the shard's own runs.
 fn read_shard(d: &Path) -> anyhow::Result<Shard> {
     let bj = d.join("batch.json");
     let text = std::fs::read_to_string(&bj)
@@ -43,40 +46,64 @@ fn read_shard(d: &Path) -> anyhow::Result<Shard> {
     ) else {
         return Err(input(format!("{}: no shard, of or runs", bj.display())));
     };
+    if of == 0 || shard >= of {
+        return Err(input(format!("{}: shard {shard} of {of}", bj.display())));
+    }
     let p = d.join("runs.csv");
-    let text = std::fs::read_to_string(&p)
-        .map_err(|e| input(format!("{}: {e}: the shard has not finished", p.display())))?;
-    let records =
-        batch::parse_runs_csv(&text).map_err(|e| input(format!("{}: {e}", p.display())))?;
-    let header = text.lines().next().unwrap_or_default().to_string();
-    let rows: Vec<(usize, String)> = records
-        .iter()
-        .zip(text.lines().skip(1))
-        .map(|(r, l)| (r.0, l.to_string()))
-        .collect();
-    if let Some((i, _)) = rows
-        .iter()
-        .find(|(i, _)| *i as u64 % of != shard || *i as u64 >= runs)
-    {
-        return Err(input(format!(
-            "{}: run {i} is not one of shard {shard}/{of} of {runs} runs",
+    let rows = match std::fs::read_to_string(&p) {
+        // killed, or not started: only batch.json and the journal are there
+        Err(e) => Err(format!(
+            "{}: {e}: shard {shard}/{of} has not finished",
             p.display()
-        )));
-    }
-    let want = batch::shard_indices(runs as usize, (shard as usize, of as usize)).len();
-    if rows.len() != want {
-        return Err(input(format!(
-            "{}: {} of the shard's {want} runs: it was stopped; finish it with --resume first",
-            p.display(),
-            rows.len()
-        )));
-    }
+        )),
+        Ok(text) => {
+            let records =
+                batch::parse_runs_csv(&text).map_err(|e| input(format!("{}: {e}", p.display())))?;
+            let header = text.lines().next().unwrap_or_default().to_string();
+            let rows: Vec<(usize, String)> = records
+                .iter()
+                .zip(text.lines().skip(1))
+                .map(|(r, l)| (r.0, l.to_string()))
+                .collect();
+            if let Some((i, _)) = rows
+                .iter()
+                .find(|(i, _)| *i as u64 % of != shard || *i as u64 >= runs)
+            {
+                return Err(input(format!(
+                    "{}: run {i} is not one of shard {shard}/{of} of {runs} runs",
+                    p.display()
+                )));
+            }
+            let want = batch::shard_indices(runs as usize, (shard as usize, of as usize)).len();
+            if rows.len() == want {
+                Ok((header, rows))
+            } else {
+                // stopped by a signal: the finished runs are written, the others are not
+                Err(format!(
+                    "{}: {} of the {want} runs of shard {shard}/{of}: it was stopped",
+                    p.display(),
+                    rows.len()
+                ))
+            }
+        }
+    };
     Ok(Shard {
         dir: d.into(),
         meta,
-        header,
+        index: shard as usize,
+        of: of as usize,
         rows,
     })
+}
+
+/// A list of shards in words: "shard 1/4" or "shards 1/4, 3/4".
+fn shards_named(ks: &[usize], of: usize) -> String {
+    let list: Vec<String> = ks.iter().map(|k| format!("{k}/{of}")).collect();
+    format!(
+        "shard{} {}",
+        if ks.len() == 1 { "" } else { "s" },
+        list.join(", ")
+    )
 }
 
 /// Whether two paths name the same directory (the second may not exist yet).
@@ -112,42 +139,71 @@ pub fn run(a: MergeArgs) -> anyhow::Result<()> {
                 )));
             }
         }
-        if s.header != first.header {
-            return Err(input(format!(
-                "{}: line 1: its columns differ from {}'s",
-                s.dir.join("runs.csv").display(),
-                first.dir.join("runs.csv").display()
-            )));
-        }
     }
-    let of = first.meta["of"].as_u64().unwrap_or(1);
-    let mut by_shard: Vec<Option<&Path>> = vec![None; of as usize];
+    let of = first.of;
+    let mut by_shard: Vec<Option<&Path>> = vec![None; of];
     for s in &shards {
-        let k = s.meta["shard"].as_u64().unwrap_or(0) as usize;
-        if let Some(prev) = by_shard[k].replace(&s.dir) {
-            return Err(input(format!(
-                "{} and {}: both are shard {k}/{of}",
-                prev.display(),
-                s.dir.display()
-            )));
+        if let Some(prev) = by_shard[s.index].replace(&s.dir) {
+            return Err(input(if same_dir(prev, &s.dir) {
+                format!(
+                    "{}: given twice (shard {}/{of}): give each shard once",
+                    s.dir.display(),
+                    s.index
+                )
+            } else {
+                format!(
+                    "{} and {}: both are shard {}/{of}: give each shard once",
+                    prev.display(),
+                    s.dir.display(),
+                    s.index
+                )
+            }));
         }
     }
-    let missing: Vec<String> = (0..of as usize)
-        .filter(|k| by_shard[*k].is_none())
-        .map(|k| format!("{k}/{of}"))
+    // every shard that is not there or not finished, in one message
+    let missing: Vec<usize> = (0..of).filter(|k| by_shard[*k].is_none()).collect();
+    let mut problems: Vec<String> = shards
+        .iter()
+        .filter_map(|s| s.rows.as_ref().err().cloned())
         .collect();
+    if !problems.is_empty() {
+        problems.push("finish each with --resume, then merge".into());
+    }
     if !missing.is_empty() {
+        problems.insert(
+            0,
+            format!(
+                "{} {} missing (not among the {} given): merge needs every shard of the batch",
+                shards_named(&missing, of),
+                if missing.len() == 1 { "is" } else { "are" },
+                shards.len()
+            ),
+        );
+    }
+    if !problems.is_empty() {
+        return Err(input(problems.join("; ")));
+    }
+    let rows: Vec<&(String, Vec<(usize, String)>)> =
+        shards.iter().filter_map(|s| s.rows.as_ref().ok()).collect();
+    let header = &rows[0].0;
+    if let Some(s) = shards
+        .iter()
+        .zip(&rows)
+        .find(|(_, r)| &r.0 != header)
+        .map(|(s, _)| s)
+    {
         return Err(input(format!(
-            "shards {} are missing: merge needs every shard of the batch",
-            missing.join(", ")
+            "{}: line 1: its columns differ from {}'s",
+            s.dir.join("runs.csv").display(),
+            first.dir.join("runs.csv").display()
         )));
     }
     let mut meta = first.meta.clone();
     meta["shard"] = 0.into();
     meta["of"] = 1.into();
     let expected = meta["runs"].as_u64().unwrap_or(0) as usize;
-    let (store, _) = BatchDir::open(&a.out, &meta, first.header.clone(), false, a.force)?;
-    let lines: Vec<(usize, String)> = shards.iter().flat_map(|s| s.rows.clone()).collect();
+    let (store, _) = BatchDir::open(&a.out, &meta, header.clone(), false, a.force)?;
+    let lines: Vec<(usize, String)> = rows.iter().flat_map(|r| r.1.clone()).collect();
     let n = lines.len();
     let summary = store.finish(lines, expected)?;
     println!(
