@@ -79,6 +79,8 @@ up() {
 	[ -z "$(ls -A "$DIR")" ] || die "$DIR is not empty"
 	chmod 700 "$DIR"
 	DIR=$(cd "$DIR" && pwd)
+	# the mark that lets `down` remove DIR
+	echo "made by deploy/slurm/cluster.sh up" >"$DIR/cluster.sh-up"
 	mkdir -p "$DIR/state" "$DIR/spool"
 	# munge: a fresh key and a private socket, so no system munged is needed or disturbed
 	dd if=/dev/urandom of="$DIR/munge.key" bs=1024 count=1 status=none
@@ -95,7 +97,7 @@ up() {
 	cat >"$DIR/slurm.conf" <<EOF
 # written by deploy/slurm/cluster.sh: a single-node test cluster
 ClusterName=erector
-SlurmctldHost=$host
+SlurmctldHost=$host(127.0.0.1)
 SlurmctldPort=$ctld_port
 SlurmdPort=$(free_port $((ctld_port + 1)))
 SlurmUser=root
@@ -150,10 +152,11 @@ EOF
 	echo "SLURM_CONF=$DIR/slurm.conf"
 }
 
-# Kills each daemon `up` started (its recorded PID, if that PID still runs that program),
-# SIGTERM then SIGKILL after 10 s; then removes DIR.
+# Cancels the cluster's jobs, kills each daemon `up` started (its recorded PID, if that PID
+# still runs that program), SIGTERM then SIGKILL after 10 s; then removes DIR.
 down() {
 	[ -d "$DIR" ] || return 0
+	[ -f "$DIR/cluster.sh-up" ] || die "$DIR: not made by '$0 up': left as it is"
 	# the cluster's own jobs first (SLURM_CONF is this cluster's), so no job outlives it
 	if [ -f "$DIR/slurm.conf" ] && alive slurmctld 2>/dev/null; then
 		local jobs
@@ -183,7 +186,11 @@ down() {
 		[ ${#left[@]} -eq 0 ] && break
 		sleep 0.2
 	done
-	for pid in "${pids[@]}"; do kill -KILL "$pid" 2>/dev/null || true; done
+	for name in slurmd slurmctld munged; do
+		local pid
+		pid=$(cat "$DIR/$name.started" 2>/dev/null) || continue
+		[ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$name" ] && kill -KILL "$pid" 2>/dev/null
+	done
 	rm -rf "$DIR"
 }
 
