@@ -117,11 +117,7 @@ fn pressed(shape: &Shape) -> World {
     let rb = w
         .bodies
         .insert(RigidBodyBuilder::fixed().pose(ring.X_WR.into()));
-    let parts = ring
-        .pieces
-        .iter()
-        .map(|p| (Pose::from(p.X_RP), p.shape.clone()));
-    let ring_col = ColliderBuilder::new(SharedShape::compound(parts.collect()));
+    let ring_col = ColliderBuilder::new(ring.compound());
     w.colliders.insert_with_parent(ring_col, rb, &mut w.bodies);
     let push = ring.X_WR.rotation * Vector3::y() * 200.0;
     w.bodies[body].add_force(Vector::new(push.x, push.y, push.z), true);

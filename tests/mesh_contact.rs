@@ -67,11 +67,7 @@ fn contacts(s: &Shape, pose: &Iso) -> (Vec<BoxPoint>, Vec<Vector3<f64>>) {
     let ring_body = w
         .bodies
         .insert(RigidBodyBuilder::fixed().pose(ring.X_WR.into()));
-    let parts = ring
-        .pieces
-        .iter()
-        .map(|p| (Pose::from(p.X_RP), p.shape.clone()));
-    let ring_col = ColliderBuilder::new(SharedShape::compound(parts.collect()));
+    let ring_col = ColliderBuilder::new(ring.compound());
     let ring_h = w
         .colliders
         .insert_with_parent(ring_col, ring_body, &mut w.bodies);

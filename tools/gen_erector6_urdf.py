@@ -20,7 +20,7 @@ import os
 import sys
 
 sys.path.insert(0, os.path.dirname(__file__))
-from gen_erector_urdf_lib import box_solid, box_tube, hollow_cylinder, solid_cylinder_z, sector, fmt, inertia_tag  # noqa: E402
+from gen_erector_urdf_lib import box_solid, box_tube, hollow_cylinder, solid_cylinder_z, sector, fmt, inertia_tag, head_xml  # noqa: E402
 
 R1, R2, PHI, W = 2.35, 2.50, math.radians(44.0), 1.0
 M_SEG = 1200.0
@@ -86,48 +86,4 @@ print(f"""<?xml version="1.0"?>
     <inertial><origin xyz="0 0 -0.55"/><mass value="250"/>{inertia_tag(box_solid(250, .4, 1.2, .3))}</inertial>
     <collision><origin xyz="0 0 -0.55"/><geometry><box size="0.4 1.2 0.3"/></geometry></collision>
   </link>
-  <joint name="r3_roll" type="revolute">
-    <parent link="slide"/><child link="head_roll"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
-    <limit lower="-0.5" upper="0.5" effort="20000" velocity="0.3"/>
-    <dynamics damping="100"/>
-  </joint>
-  <link name="head_roll">
-    <inertial><origin xyz="0 0 -0.40"/><mass value="150"/>{inertia_tag(box_solid(150, .5, .6, .3))}</inertial>
-    <collision><origin xyz="0 0 -0.40"/><geometry><box size="0.5 0.6 0.3"/></geometry></collision>
-  </link>
-  <joint name="r4_pitch" type="revolute">
-    <parent link="head_roll"/><child link="head_pitch"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/>
-    <limit lower="-0.3" upper="0.3" effort="20000" velocity="0.3"/>
-    <dynamics damping="100"/>
-  </joint>
-  <link name="head_pitch">
-    <inertial><origin xyz="0 0 -0.30"/><mass value="120"/>{inertia_tag(box_solid(120, .5, .5, .25))}</inertial>
-    <collision><origin xyz="0 0 -0.30"/><geometry><box size="0.5 0.5 0.25"/></geometry></collision>
-  </link>
-  <joint name="r5_yaw" type="revolute">
-    <parent link="head_pitch"/><child link="head_yaw"/>
-    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
-    <limit lower="-0.3" upper="0.3" effort="20000" velocity="0.3"/>
-    <dynamics damping="100"/>
-  </joint>
-  <link name="head_yaw">
-    <inertial><origin xyz="0 0 -0.25"/><mass value="100"/>{inertia_tag(box_solid(100, .6, .4, .2))}</inertial>
-    <collision><origin xyz="0 0 -0.25"/><geometry><box size="0.6 0.4 0.2"/></geometry></collision>
-  </link>
-  <joint name="sensor_mount" type="fixed">
-    <parent link="head_yaw"/><child link="sensor"/>
-    <origin xyz="0 0 {-SENSOR_DROP}" rpy="0 -1.5707963267948966 0"/>
-  </joint>
-  <link name="sensor">
-    <inertial><origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/><mass value="25"/>{inertia_tag(solid_cylinder_z(25, .15, .08))}</inertial>
-  </link>
-  <joint name="segment_clamp" type="fixed">
-    <parent link="sensor"/><child link="segment"/>
-    <origin xyz="{SENSOR_DROP} 0 0" rpy="0 0 0"/>
-  </joint>
-  <link name="segment">
-    <inertial><origin xyz="0 0 0"/><mass value="{M_SEG:g}"/>{inertia_tag(I_SEG)}</inertial>
-  </link>
-</robot>""")
+{head_xml("r3_roll", "r4_pitch", "r5_yaw", SENSOR_DROP, M_SEG, I_SEG)}</robot>""")

@@ -60,3 +60,55 @@ def fmt(v):
 def inertia_tag(i):
     return (f'<inertia ixx="{i[0]:.9g}" ixy="0" ixz="0" iyy="{i[1]:.9g}" iyz="0" '
             f'izz="{i[2]:.9g}"/>')
+
+
+def head_xml(roll, pitch, yaw, sensor_drop, m_seg, i_seg):
+    """The 3-axis head (roll about y, pitch about x, yaw about z, meeting at the segment's
+    centre of gravity), the F/T sensor and the segment, hung on the link `slide`: the part
+    both erectors share. Joint names as given."""
+    SENSOR_DROP, M_SEG, I_SEG = sensor_drop, m_seg, i_seg
+    return f"""  <joint name="{roll}" type="revolute">
+    <parent link="slide"/><child link="head_roll"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 1 0"/>
+    <limit lower="-0.5" upper="0.5" effort="20000" velocity="0.3"/>
+    <dynamics damping="100"/>
+  </joint>
+  <link name="head_roll">
+    <inertial><origin xyz="0 0 -0.40"/><mass value="150"/>{inertia_tag(box_solid(150, .5, .6, .3))}</inertial>
+    <collision><origin xyz="0 0 -0.40"/><geometry><box size="0.5 0.6 0.3"/></geometry></collision>
+  </link>
+  <joint name="{pitch}" type="revolute">
+    <parent link="head_roll"/><child link="head_pitch"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="1 0 0"/>
+    <limit lower="-0.3" upper="0.3" effort="20000" velocity="0.3"/>
+    <dynamics damping="100"/>
+  </joint>
+  <link name="head_pitch">
+    <inertial><origin xyz="0 0 -0.30"/><mass value="120"/>{inertia_tag(box_solid(120, .5, .5, .25))}</inertial>
+    <collision><origin xyz="0 0 -0.30"/><geometry><box size="0.5 0.5 0.25"/></geometry></collision>
+  </link>
+  <joint name="{yaw}" type="revolute">
+    <parent link="head_pitch"/><child link="head_yaw"/>
+    <origin xyz="0 0 0" rpy="0 0 0"/><axis xyz="0 0 1"/>
+    <limit lower="-0.3" upper="0.3" effort="20000" velocity="0.3"/>
+    <dynamics damping="100"/>
+  </joint>
+  <link name="head_yaw">
+    <inertial><origin xyz="0 0 -0.25"/><mass value="100"/>{inertia_tag(box_solid(100, .6, .4, .2))}</inertial>
+    <collision><origin xyz="0 0 -0.25"/><geometry><box size="0.6 0.4 0.2"/></geometry></collision>
+  </link>
+  <joint name="sensor_mount" type="fixed">
+    <parent link="head_yaw"/><child link="sensor"/>
+    <origin xyz="0 0 {-SENSOR_DROP}" rpy="0 -1.5707963267948966 0"/>
+  </joint>
+  <link name="sensor">
+    <inertial><origin xyz="0 0 0" rpy="0 1.5707963267948966 0"/><mass value="25"/>{inertia_tag(solid_cylinder_z(25, .15, .08))}</inertial>
+  </link>
+  <joint name="segment_clamp" type="fixed">
+    <parent link="sensor"/><child link="segment"/>
+    <origin xyz="{SENSOR_DROP} 0 0" rpy="0 0 0"/>
+  </joint>
+  <link name="segment">
+    <inertial><origin xyz="0 0 0"/><mass value="{M_SEG:g}"/>{inertia_tag(I_SEG)}</inertial>
+  </link>
+"""

@@ -18,15 +18,8 @@ if ! [ -x "$erector" ]; then
 fi
 tmp=$(mktemp -d /tmp/erector-k8s.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
-passed=0 failed=0
-ok() {
-	echo "ok: $*"
-	passed=$((passed + 1))
-}
-bad() {
-	echo "FAILED: $*"
-	failed=$((failed + 1))
-}
+# shellcheck source=deploy/checks.sh
+. deploy/checks.sh # the working directory is the repository root (above)
 
 if ! python3 -m venv "$tmp/venv" ||
 	! "$tmp/venv/bin/pip" install -q --disable-pip-version-check kubernetes-validate==1.37.0; then

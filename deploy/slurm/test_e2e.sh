@@ -38,15 +38,8 @@ conf=$("$root/deploy/slurm/cluster.sh" up "$cluster") || {
 export "${conf?}"
 t_up=$(date +%s.%N)
 
-passed=0 failed=0
-ok() {
-	echo "ok: $*"
-	passed=$((passed + 1))
-}
-bad() {
-	echo "FAILED: $*"
-	failed=$((failed + 1))
-}
+# shellcheck source=deploy/checks.sh
+. deploy/checks.sh # the working directory is the repository root (above)
 
 # One line per task of job $1: "<task id> <state> <exit code> <restarts>" (scontrol keeps
 # finished jobs for MinJobAge); a non-array job's task id is N/A.

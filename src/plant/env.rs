@@ -11,7 +11,7 @@ use crate::scenario::{Analytic, ContactMode, Scenario, SegmentCollider};
 use crate::scene::{Layout, Sector};
 use crate::Real;
 use nalgebra::Vector3;
-use rapier3d_f64::math::{Pose, Vector};
+use rapier3d_f64::math::Vector;
 use rapier3d_f64::prelude::*;
 
 type V3 = Vector3<Real>;
@@ -194,17 +194,12 @@ fn insert_ring(
         w.bodies
             .insert(RigidBodyBuilder::fixed().pose(ring.X_WR.into()))
     };
-    let parts = ring
-        .pieces
-        .iter()
-        .map(|p| (Pose::from(p.X_RP), p.shape.clone()))
-        .collect();
     let cells = ring
         .pieces
         .iter()
         .map(|p| HalfSpaces::of(&p.X_RP, &p.shape))
         .collect();
-    let col = ColliderBuilder::new(SharedShape::compound(parts))
+    let col = ColliderBuilder::new(ring.compound())
         .density(0.0)
         .friction(sc.analytic.friction)
         .collision_groups(InteractionGroups::new(

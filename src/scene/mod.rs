@@ -79,6 +79,16 @@ impl InPlane {
 }
 
 impl RingGeometry {
+    /// The ring's collider shape: one compound of all its pieces, in the ring frame R.
+    pub fn compound(&self) -> SharedShape {
+        SharedShape::compound(
+            self.pieces
+                .iter()
+                .map(|p| (parry3d_f64::math::Pose::from(p.X_RP), p.shape.clone()))
+                .collect(),
+        )
+    }
+
     /// Unit normal of the ring face in W, pointing into the ring (towards +y).
     pub fn face_normal_W(&self) -> Vector3<Real> {
         self.X_WR.rotation * Vector3::y()
