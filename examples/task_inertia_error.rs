@@ -1,6 +1,7 @@
 //! The controller model's task-space inertia error at the start pose, per Monte Carlo run:
-//! `Λ̂ − Λ` on the control axes (W), `Λ = (J D⁻¹ Jᵀ)⁻¹` over the free joints, the controller's
-//! perturbed model against the truth's. The observer's estimate is off by `(Λ̂ − Λ) a` in a
+//! `Λ̂ − Λ` on the axes of W at the segment frame T (the COG; the leading-face control point,
+//! 58 mm radially and 0.5 m axially away, changes Λ_yy by a few kg), `Λ = (J D⁻¹ Jᵀ)⁻¹` over
+//! the free joints, the controller's perturbed model against the truth's. The observer's estimate is off by `(Λ̂ − Λ) a` in a
 //! transient (results/sensorless/README.md).
 //!
 //! `cargo run --release --example task_inertia_error -- SCENARIO RUNS_CSV > OUT.csv`

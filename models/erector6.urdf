@@ -9,7 +9,9 @@
   segment's centre of gravity.  Fixed: sensor (F/T sensor S), segment (frame T at the COG).
   At q = 0 the segment is at the crown: COG at (0, -0.5, 2.366604), leading face at y = 0.
 
-  Masses and inertias (steel, 7850 kg/m^3; tensors about the link COM):
+  Masses and inertias (tensors about the link COM, from the stated mass and shape; the
+  masses are the design's, lighter than the solid steel shapes: the tube's wall is solved
+  for steel, the ring carriage and the base are open frames of that mass):
   - base_link: the tail shield's erector mount, fixed (1000 kg solid box 0.6 m).
   - ring: carriage, 2500 kg hollow cylinder about y, r 1.3/1.6 m, length 0.5 m.
   - telescope: 500 kg square steel tube 0.9 x 0.35 x 0.35 m (wall 61.3 mm), radial,

@@ -41,7 +41,9 @@ fn its_model_agrees_with_closed_forms_at_the_crown() {
     for (a, b) in col.iter().zip(want) {
         assert!((a - b).abs() < 1e-12, "{col:?} against {want:?}");
     }
-    // the six columns span the task space (no joint to lock)
+    // the six columns span the task space (no joint to lock): at the crown each task axis
+    // has a joint of unit gain or more (the carriage's lever is 2.37 m), so the smallest
+    // singular value is of order 1; 0.1 leaves room for the head's coupling
     let sv = j.clone().svd(false, false).singular_values;
     assert!(sv.min() > 0.1, "{sv}");
 }
@@ -108,6 +110,37 @@ fn bad_joint_keys_are_refused_by_name() {
         "robot.locked_joints=[\"r0_ring\", \"r1_lift\"]",
     ]);
     refused(&o, &[e6, "robot.locked_joints", "4 free", "at least 6"]);
+    let p = "scenarios/paper.toml";
+    let o = erector(&[
+        "check",
+        p,
+        "--set",
+        "robot.locked_joints=[\"q0_spine\", \"q0_spine\"]",
+    ]);
+    refused(&o, &[p, "robot.locked_joints", "'q0_spine' is given twice"]);
+    // the slide locked: nothing else moves the segment along the tunnel axis
+    let o = erector(&["check", p, "--set", "robot.locked_joints=[\"q3_slide\"]"]);
+    refused(
+        &o,
+        &[p, "robot.locked_joints", "[q3_slide]", "every task axis"],
+    );
+    let o = erector(&["check", p, "--set", "robot.q_start=[nan, 0, 0, 0, 0, 0]"]);
+    refused(&o, &[p, "robot.q_start", "q1_shoulder", "not a number"]);
+    let o = erector(&["check", p, "--set", "robot.locked_joints=[1]"]);
+    refused(
+        &o,
+        &[p, "--set robot.locked_joints=[1]", "expected a string"],
+    );
+    // a locked joint holds its start value, which must be within its limits too
+    let o = erector(&[
+        "check",
+        p,
+        "--set",
+        "robot.locked_joints=[\"q6_yaw\"]",
+        "--set",
+        "robot.q_start=[0, 0, 0, 0, 0, 3.0]",
+    ]);
+    refused(&o, &[p, "robot.q_start", "q6_yaw", "outside its limits"]);
 }
 
 /// The first erector with every joint free (seven for six task axes, the null space held at
@@ -131,6 +164,9 @@ fn seven_free_joints_place_the_segment_through_the_null_space() {
     let q0 = t.column("q0_rad").unwrap();
     let moved = q0.iter().fold(0.0f64, |m, v| m.max(v.abs()));
     assert!(moved > 1e-4, "q0 stayed within {moved} rad");
+    // the summary reads back as one (plot parses it typed: a NaN written as null did not)
+    let o = erector(&["plot", s(&d)]);
+    assert_eq!(o.status.code(), Some(0), "{}", stderr(&o));
     let sum: serde_json::Value = serde_json::from_slice(&read(&d.join("summary.json"))).unwrap();
     assert!(
         sum["sensing"]["estimate_C"].as_object().unwrap().is_empty(),

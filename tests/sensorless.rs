@@ -102,6 +102,13 @@ fn the_sensorless_scenario_places_the_segment_on_the_estimate_alone() {
             .map(|c| c["name"].as_str().unwrap())
             .collect();
         assert!(failed.is_empty(), "seed {seed:?}: failed {failed:?}");
+        // the headline metrics judge the wrench the loop closed on, the estimate (they read
+        // 0 N while they looked at the unused F/T channel)
+        let f = sum["force_y_final_n"].as_f64().unwrap();
+        assert!(
+            (f - 500.0).abs() < 25.0,
+            "seed {seed:?}: final C.y force {f} N"
+        );
     }
     let paper_gains = [
         "controller.force.p_f=5e-3",
@@ -109,8 +116,13 @@ fn the_sensorless_scenario_places_the_segment_on_the_estimate_alone() {
         "controller.observer.gain_rad_s=50",
     ];
     let (_, sum) = run_seeded("paper_gains", sc, "30", &paper_gains, Some(MC_RUN0));
-    assert_eq!(
-        sum["pass"], false,
-        "the paper's gains passed on the estimate"
-    );
+    // it fails as measured: a stable run that loses the ring (not some other breakage)
+    let failed: Vec<&str> = sum["criteria"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["pass"] == false)
+        .map(|c| c["name"].as_str().unwrap())
+        .collect();
+    assert_eq!(failed, ["ring_held"], "the paper's gains on the estimate");
 }

@@ -9,8 +9,9 @@ use crate::dynamics::linalg::solve6;
 use crate::Real;
 use nalgebra::{DMatrix, DVector, Matrix6, Vector6};
 
-/// The null space's posture stiffness `K` (1/s²): 3.2 rad/s, critically damped, under the
-/// position law's 10 1/s² so that it never fights the task (it acts only in the null space).
+/// The null space's posture stiffness `K` (1/s²): 3.2 rad/s, critically damped, the position
+/// law's own stiffness (eq. 19, P_l = 10); it acts only in the null space, so it never
+/// fights the task.
 pub const POSTURE_STIFFNESS: Real = 10.0;
 
 /// The terms and buffers over every free joint.
@@ -70,8 +71,7 @@ impl Redundant {
         for k in 0..n {
             self.u0[k] = -POSTURE_STIFFNESS * (self.q[k] - q_s[k]) - kd * self.qd[k];
         }
-        let mut jjt =
-            Matrix6::from_fn(|r, c| (0..n).map(|k| self.j[(r, k)] * self.j[(c, k)]).sum());
+        let mut jjt = self.jjt();
         if let Some(l) = lambda {
             jjt += Matrix6::identity() * (l * l);
         }
@@ -90,11 +90,14 @@ impl Redundant {
     /// The condition number of J, `√(λ_max/λ_min)` of `JJᵀ` (a 6×6 symmetric eigenproblem on
     /// the stack).
     pub fn condition_number(&self) -> Real {
-        let n = self.free.len();
-        let jjt: Matrix6<Real> =
-            Matrix6::from_fn(|r, c| (0..n).map(|k| self.j[(r, k)] * self.j[(c, k)]).sum());
-        let ev = jjt.symmetric_eigenvalues();
+        let ev = self.jjt().symmetric_eigenvalues();
         (ev.max() / ev.min().max(1e-300)).sqrt()
+    }
+
+    /// `J Jᵀ` (6×6).
+    fn jjt(&self) -> Matrix6<Real> {
+        let n = self.free.len();
+        Matrix6::from_fn(|r, c| (0..n).map(|k| self.j[(r, k)] * self.j[(c, k)]).sum())
     }
 
     /// The joint acceleration of the last [`Redundant::efforts`].

@@ -26,9 +26,14 @@ impl Controller {
         let qd6 = Vector6::from_fn(|k, _| qd[f[k]]);
         let (mut J, mut jdqd) = (J, jdqd);
         let r = x_wt.rot * self.control_offset_T;
+        self.fill_redundant_terms(q, qd, &r);
         if self.control_offset_T != V3::zeros() {
-            // a point r from T: v_F = v_T + ω × r, a_F = a_T + α × r + ω × (ω × r)
-            let w = J.fixed_rows::<3>(3) * qd6;
+            // a point r from T: v_F = v_T + ω × r, a_F = a_T + α × r + ω × (ω × r), with ω
+            // of every free joint
+            let w = match &self.redundant {
+                Some(red) => red.twist().fixed_rows::<3>(3).into_owned(),
+                None => J.fixed_rows::<3>(3) * qd6,
+            };
             let rx = r.cross_matrix();
             let jv = J.fixed_rows::<3>(0) - rx * J.fixed_rows::<3>(3);
             J.fixed_rows_mut::<3>(0).copy_from(&jv);
@@ -36,7 +41,6 @@ impl Controller {
                 jdqd.fixed_rows::<3>(0) + jdqd.fixed_rows::<3>(3).cross(&r) + w.cross(&w.cross(&r));
             jdqd.fixed_rows_mut::<3>(0).copy_from(&a_lin);
         }
-        self.fill_redundant_terms(q, qd, &r);
         let twist = self.redundant.as_ref().map_or(J * qd6, |red| red.twist());
         Terms {
             J,
@@ -103,7 +107,7 @@ impl Controller {
         R_WC: &Matrix3<Real>,
     ) -> (Sensed, [Real; 6], [Real; 6]) {
         if self.cfg.force_source == crate::scenario::ForceSource::Observer {
-            return self.observed(R_WC);
+            return self.observed(x, R_WC);
         }
         let held = self.ft.check(&m.ft);
         let (f, t) = (self.ft.force_S, self.ft.torque_S);
@@ -130,11 +134,17 @@ impl Controller {
     }
 
     /// The observer's estimate as the sensed wrench (`force_source = "observer"`; the F/T
-    /// reading is not looked at, and nothing is held).
-    fn observed(&self, R_WC: &Matrix3<Real>) -> (Sensed, [Real; 6], [Real; 6]) {
+    /// reading is not looked at, and nothing is held). The raw reading is zero; the
+    /// "compensated" one is the estimate in S about S, what the laws close on, so that the
+    /// metrics and the trace judge the wrench the loop used.
+    fn observed(&self, x: &Terms, R_WC: &Matrix3<Real>) -> (Sensed, [Real; 6], [Real; 6]) {
         let w = &self.sensorless.last.wrench_W;
         let (f_W, t_F) = (V3::new(w[0], w[1], w[2]), V3::new(w[3], w[4], w[5]));
-        (sensed(f_W, t_F, R_WC, false), [0.0; 6], [0.0; 6])
+        let rs = x.R_WS.transpose();
+        let f_S = rs * f_W;
+        let t_S = rs * (t_F + (x.p_F - x.p_S).cross(&f_W));
+        let comp = [f_S.x, f_S.y, f_S.z, t_S.x, t_S.y, t_S.z];
+        (sensed(f_W, t_F, R_WC, false), [0.0; 6], comp)
     }
 
     /// The observer's estimate in C about the control point (for the trace).

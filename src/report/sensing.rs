@@ -33,11 +33,12 @@ pub struct SensingSummary {
     /// in every run (whichever wrench the laws close on), and its C.y mean.
     #[serde(default)]
     pub estimate_C: BTreeMap<String, ErrorStat>,
-    #[serde(default)]
-    pub estimate_force_y_mean_n: Real,
-    /// The estimate's lag behind the truth along C.y (s): the shift, up to 0.25 s, that
-    /// makes the estimate's RMS error from the shifted truth least (a first-order lag of
-    /// time constant 1/K_O shows about 1/K_O on a slowly varying force).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub estimate_force_y_mean_n: Option<Real>,
+    /// The estimate's lag behind the truth along C.y (s): the shift, up to 250 samples
+    /// (0.25 s at 1 kHz), that makes the estimate's RMS error from the shifted truth least,
+    /// over the stretches of contact longer than that window (a first-order lag of time
+    /// constant 1/K_O shows 1/K_O on a ramp, less on a force made of steps and impacts).
     #[serde(default)]
     pub estimate_lag_s: Option<Real>,
 }
@@ -86,14 +87,17 @@ impl Acc {
 }
 
 /// The least-squares lag between two series: per shift `k` of up to `LAG_WINDOW - 1`
-/// samples, `Σ (est(t) − truth(t − k))²` over every sample with a full window behind it (the
-/// truth's last samples in a ring buffer, allocated once).
+/// samples, `Σ (est(t) − truth(t − k))²` over every sample with a full window of consecutive
+/// samples behind it (the truth's last samples in a ring buffer, allocated once; a gap in the
+/// sample times starts the window again).
 #[derive(Debug, Clone)]
 pub struct LagAcc {
     truth: Vec<Real>,
     sq: Vec<Real>,
     head: usize,
     filled: usize,
+    /// Samples that had a full window behind them (and so entered the sums).
+    counted: u64,
     /// The sample interval, from the first two samples.
     t_prev: Option<Real>,
     dt: Option<Real>,
@@ -109,6 +113,7 @@ impl Default for LagAcc {
             sq: vec![0.0; LAG_WINDOW],
             head: 0,
             filled: 0,
+            counted: 0,
             t_prev: None,
             dt: None,
         }
@@ -121,7 +126,12 @@ impl LagAcc {
             return;
         }
         if let Some(tp) = self.t_prev.replace(t) {
-            self.dt.get_or_insert(t - tp);
+            let dt = *self.dt.get_or_insert(t - tp);
+            if t - tp > 1.5 * dt {
+                // a gap (out of contact): the window starts again, so that a shift of k
+                // samples is always k·dt
+                self.filled = 0;
+            }
         }
         let n = self.truth.len();
         self.head = (self.head + 1) % n;
@@ -130,6 +140,7 @@ impl LagAcc {
         if self.filled < n {
             return;
         }
+        self.counted += 1;
         for (k, sq) in self.sq.iter_mut().enumerate() {
             let e = est - self.truth[(self.head + n - k) % n];
             *sq += e * e;
@@ -139,7 +150,7 @@ impl LagAcc {
     /// The best shift in seconds, once a full window was seen.
     pub fn lag_s(&self) -> Option<Real> {
         let dt = self.dt?;
-        (self.filled == self.truth.len()).then(|| {
+        (self.counted > 0).then(|| {
             let k = (0..self.sq.len())
                 .min_by(|&a, &b| self.sq[a].total_cmp(&self.sq[b]))
                 .unwrap_or(0);
@@ -160,7 +171,9 @@ pub struct SensingStats {
     pose: [Acc; 6],
     stroke: Acc,
     est: [Acc; 6],
+    /// The finite estimates' C.y sum and count (none with more than six free joints).
     est_fy_sum: Real,
+    est_fy_n: u64,
     est_lag: LagAcc,
 }
 
@@ -182,7 +195,11 @@ impl SensingStats {
         for k in 0..6 {
             self.est[k].push(s.est_err_C[k]);
         }
-        self.est_fy_sum += s.true_fy + s.est_err_C[1];
+        let est_fy = s.true_fy + s.est_err_C[1];
+        if est_fy.is_finite() {
+            self.est_fy_sum += est_fy;
+            self.est_fy_n += 1;
+        }
         self.est_lag
             .push(s.t, s.true_fy, s.true_fy + s.est_err_C[1]);
     }
@@ -211,7 +228,8 @@ impl SensingStats {
                 .zip(&self.est)
                 .filter_map(|(k, a)| Some((k.to_string(), a.stat_if_any()?)))
                 .collect(),
-            estimate_force_y_mean_n: self.est_fy_sum / self.samples as Real,
+            estimate_force_y_mean_n: (self.est_fy_n > 0)
+                .then(|| self.est_fy_sum / self.est_fy_n as Real),
             estimate_lag_s: self.est_lag.lag_s(),
         })
     }
@@ -236,6 +254,17 @@ mod tests {
             let lag = acc.lag_s().unwrap();
             assert!((lag - delay as Real * 1e-3).abs() < 1e-12, "{delay}: {lag}");
         }
+        // a gap restarts the window: two stretches of 200 samples each never fill it, and
+        // a full stretch after them still finds the shift
+        let mut acc = LagAcc::default();
+        for i in (0..200).chain(500..700) {
+            acc.push(i as Real * 1e-3, f(i), f(i - 30));
+        }
+        assert_eq!(acc.lag_s(), None);
+        for i in 1000..1400 {
+            acc.push(i as Real * 1e-3, f(i), f(i - 30));
+        }
+        assert!((acc.lag_s().unwrap() - 0.030).abs() < 1e-12);
         // fewer samples than the window: no lag
         let mut acc = LagAcc::default();
         for i in 0..100 {

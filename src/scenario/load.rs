@@ -196,6 +196,14 @@ pub fn apply_sets_as(
                     }
                     None if option_key(key) => {
                         t.insert(p.to_string(), value.clone());
+                        // as above: the value must fit its key, named in the message
+                        let probe = toml::to_string(&table)
+                            .ok()
+                            .map(|text| toml::from_str::<Scenario>(&text));
+                        if let Some(Err(e)) = probe {
+                            return Err(err(file, format!("{label} {s}: {}", e.message())));
+                        }
+                        break;
                     }
                     None => {
                         let valid: Vec<&str> = t.keys().map(|k| k.as_str()).collect();

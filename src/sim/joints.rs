@@ -7,52 +7,60 @@ use crate::scene::Sector;
 use nalgebra::Vector3;
 use std::path::Path;
 
+/// The names of joints `ks` (model indices), comma-separated, for messages.
+fn names(m: &RobotModel, ks: impl Iterator<Item = usize>) -> String {
+    ks.map(|k| m.joints[k].name.as_str())
+        .collect::<Vec<_>>()
+        .join(", ")
+}
+
 /// The joints `robot.locked_joints` names (model indices), or by default the first when the
 /// robot has more than six; at least six must stay free (more: the null space holds the
 /// posture, `control::redundant`).
 pub fn locked_joints(sc: &Scenario, m: &RobotModel, urdf: &Path) -> Result<Vec<usize>, SetupError> {
-    let names = || {
-        m.joints
-            .iter()
-            .map(|j| j.name.as_str())
-            .collect::<Vec<_>>()
-            .join(", ")
-    };
-    let locked: Vec<usize> = match &sc.robot.locked_joints {
-        None => (m.nq() > 6).then_some(0).into_iter().collect(),
+    let mut locked: Vec<usize> = Vec::new();
+    match &sc.robot.locked_joints {
+        None => locked.extend((m.nq() > 6).then_some(0)),
         Some(list) => {
-            list.iter()
-                .map(|n| {
-                    m.joints.iter().position(|j| &j.name == n).ok_or_else(|| {
-                        SetupError::UnknownJoint {
-                            file: sc.file.clone(),
-                            urdf: urdf.into(),
-                            joint: n.clone(),
-                            movable: names(),
-                        }
-                    })
-                })
-                .collect::<Result<_, _>>()?
+            for n in list {
+                let k = m.joints.iter().position(|j| &j.name == n).ok_or_else(|| {
+                    SetupError::UnknownJoint {
+                        file: sc.file.clone(),
+                        urdf: urdf.into(),
+                        joint: n.clone(),
+                        movable: names(m, 0..m.nq()),
+                    }
+                })?;
+                if locked.contains(&k) {
+                    return Err(SetupError::LockedTwice {
+                        file: sc.file.clone(),
+                        joint: n.clone(),
+                    });
+                }
+                locked.push(k);
+            }
         }
-    };
+    }
     let free = (0..m.nq()).filter(|k| !locked.contains(k)).count();
     if free < 6 {
         return Err(SetupError::JointCount {
             file: sc.file.clone(),
             urdf: urdf.into(),
+            key: if sc.robot.locked_joints.is_some() {
+                "robot.locked_joints"
+            } else {
+                "robot.locked_joints (not given: the first joint when more than six, none otherwise)"
+            },
             n: m.nq(),
             free,
-            locked: locked
-                .iter()
-                .map(|&k| m.joints[k].name.as_str())
-                .collect::<Vec<_>>()
-                .join(", "),
+            locked: names(m, locked.iter().copied()),
         });
     }
     Ok(locked)
 }
 
-/// The start configuration: `q0_rad` for the first joint, `q_start` for the others.
+/// The start configuration: `q0_rad` for the first joint, `q_start` for the others, every
+/// value finite.
 pub fn start_q(sc: &Scenario, m: &RobotModel, urdf: &Path) -> Result<Vec<crate::Real>, SetupError> {
     let n = m.nq().saturating_sub(1);
     if sc.robot.q_start.len() != n {
@@ -61,29 +69,57 @@ pub fn start_q(sc: &Scenario, m: &RobotModel, urdf: &Path) -> Result<Vec<crate::
             urdf: urdf.into(),
             given: sc.robot.q_start.len(),
             n,
-            names: m
-                .joints
-                .iter()
-                .skip(1)
-                .map(|j| j.name.as_str())
-                .collect::<Vec<_>>()
-                .join(", "),
+            names: names(m, 1..m.nq()),
         });
     }
     let mut q = vec![sc.robot.q0_rad];
     q.extend_from_slice(&sc.robot.q_start);
+    if let Some(k) = q.iter().position(|v| !v.is_finite()) {
+        return Err(SetupError::StartNotFinite {
+            file: sc.file.clone(),
+            key: if k == 0 { "q0_rad" } else { "q_start" },
+            joint: m.joints[k].name.clone(),
+            q: q[k],
+        });
+    }
     Ok(q)
 }
 
-/// The free joints' start values within their URDF limits.
-pub(super) fn check_start_limits(
+/// The free joints must move the segment along all six task axes at the start: the
+/// segment frame's Jacobian over them has rank 6 (its smallest singular value over 1e-6 of
+/// its largest; the controller's damped inverse would hold a singular direction forever).
+pub(super) fn check_task_rank(
     sc: &Scenario,
     m: &RobotModel,
     q: &[crate::Real],
     locked: &[usize],
+    frame: usize,
+) -> Result<(), SetupError> {
+    use crate::dynamics::{jacobian, DynData};
+    let mut d = DynData::new(m);
+    let j = jacobian::frame_jacobian(m, &mut d, q, frame);
+    let free: Vec<usize> = (0..m.nq()).filter(|k| !locked.contains(k)).collect();
+    let jf = nalgebra::DMatrix::from_fn(6, free.len(), |r, c| j[(r, free[c])]);
+    let sv = jf.singular_values();
+    if sv.min() <= 1e-6 * sv.max() {
+        return Err(SetupError::TaskSingular {
+            file: sc.file.clone(),
+            locked: names(m, locked.iter().copied()),
+            free: names(m, free.iter().copied()),
+            ratio: sv.min() / sv.max(),
+        });
+    }
+    Ok(())
+}
+
+/// Every joint's start value within its URDF limits (a locked one holds it all along).
+pub(super) fn check_start_limits(
+    sc: &Scenario,
+    m: &RobotModel,
+    q: &[crate::Real],
 ) -> Result<(), SetupError> {
     for (k, jt) in m.joints.iter().enumerate() {
-        if locked.contains(&k) || jt.lower > jt.upper {
+        if jt.lower > jt.upper {
             continue;
         }
         if q[k] < jt.lower - 1e-9 || q[k] > jt.upper + 1e-9 {

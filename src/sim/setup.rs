@@ -12,7 +12,7 @@ use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
 pub use super::joints::start_q;
-use super::joints::{check_start_limits, locked_joints, place_at_slot};
+use super::joints::{check_start_limits, check_task_rank, locked_joints, place_at_slot};
 
 #[derive(Debug, thiserror::Error)]
 pub enum SetupError {
@@ -32,16 +32,33 @@ pub enum SetupError {
         index: usize,
         n: usize,
     },
-    #[error("{file}: robot.locked_joints: {urdf} has {n} movable joints, {free} free besides the locked ones [{locked}]: the erector controller needs at least 6 free joints")]
+    #[error("{file}: {key}: {urdf} has {n} movable joints, {free} free besides the locked ones [{locked}]: the erector controller needs at least 6 free joints")]
     JointCount {
         file: PathBuf,
         urdf: PathBuf,
+        key: &'static str,
         n: usize,
         free: usize,
         locked: String,
     },
     #[error("{file}: controller.force_source = \"observer\": the momentum observer is built for exactly 6 free joints, this placement has {free} (lock the others with robot.locked_joints)")]
     ObserverJoints { file: PathBuf, free: usize },
+    #[error("{file}: robot.locked_joints: '{joint}' is given twice")]
+    LockedTwice { file: PathBuf, joint: String },
+    #[error("{file}: robot.{key}: joint {joint} starts at {q}: not a number")]
+    StartNotFinite {
+        file: PathBuf,
+        key: &'static str,
+        joint: String,
+        q: crate::Real,
+    },
+    #[error("{file}: robot.locked_joints: with [{locked}] locked, the free joints [{free}] cannot move the segment along every task axis at the start (the Jacobian's smallest singular value is {ratio:.1e} of its largest): lock another joint")]
+    TaskSingular {
+        file: PathBuf,
+        locked: String,
+        free: String,
+        ratio: crate::Real,
+    },
     #[error("{file}: robot.locked_joints: '{joint}' is not a movable joint of {urdf} (movable: {movable})")]
     UnknownJoint {
         file: PathBuf,
@@ -170,7 +187,14 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
         let frame = nominal.frame_id(&sc.robot.segment_link)?;
         q = place_at_slot(&nominal, sc, frame, &q, &locked)?;
     }
-    check_start_limits(sc, &nominal, &q, &locked)?;
+    check_start_limits(sc, &nominal, &q)?;
+    check_task_rank(
+        sc,
+        &nominal,
+        &q,
+        &locked,
+        nominal.frame_id(&sc.robot.segment_link)?,
+    )?;
     let held: Vec<(usize, crate::Real)> = locked.iter().map(|&k| (k, q[k])).collect();
     let mut plant = Plant::build(&nominal, sc, &held, &q, seg_link);
     check_start_overlaps(sc, &plant)?;
