@@ -16,6 +16,8 @@ if ! [ -x "$erector" ]; then
 	echo "k8s-manifests: FAILED: no erector binary at $erector: cargo build --release first" >&2
 	exit 1
 fi
+# absolute: the pods' PATH gets a symlink to it (a relative target would dangle)
+erector=$(cd "$(dirname "$erector")" && pwd)/$(basename "$erector")
 tmp=$(mktemp -d /tmp/erector-k8s.XXXXXX)
 trap 'rm -rf "$tmp"' EXIT
 # shellcheck source=deploy/checks.sh
