@@ -33,6 +33,7 @@ pub mod redundant;
 pub mod selection;
 pub mod supervision;
 mod terms;
+pub mod trajectory;
 
 pub use io::{ControlStatus, ControllerSetup, CylinderGeometry};
 pub use payload::PayloadSetup;
