@@ -352,42 +352,60 @@ def contact_census(m, d0, steps=3000):
 
 
 def erector_bench(erector):
-    """`erector bench --json` (everything), and `--loop-only` runs ending at 4.5 s (free:
-    the tips touch at 4.8 s) and at 8 s (the ring is met at 8.0 s): the loop's cost in ring
-    contact is that of the 30 s run less the first 8 s, over the remaining 22 s."""
+    """One round of erector's figures: `erector bench --json` (everything), and `--loop-only`
+    runs ending at 4.5 s (free: the tips touch at 4.8 s) and at 8 s (the ring is met at
+    8.0 s). Returns the raw outputs and the figures (µs) that only the neighbours' load can
+    raise, so that the best of several rounds is the measurement."""
     full = json.loads(sh([erector, "bench", PAPER, "--json"]).stdout)
     t8 = json.loads(sh([erector, "bench", PAPER, "--loop-only", "--json",
                         "--set", "sim.t_end_s=8"]).stdout)
     t45 = json.loads(sh([erector, "bench", PAPER, "--loop-only", "--json",
                          "--set", "sim.t_end_s=4.5"]).stdout)
-    T = 30.0
-
-    def tail(key):
-        return (full[key] * T - t8[key] * 8.0) / (T - 8.0)
-
-    return {
-        "bench": full,
-        "loop_only_t_end_8": t8,
-        "loop_only_t_end_4_5": t45,
-        "loop_us_per_sim_ms_ring_contact": tail("loop_us_per_sim_ms_engine"),
-        "engine_us_per_sim_ms_ring_contact": tail("engine_us_per_sim_ms_engine"),
-        "loop_us_per_sim_ms_free": t45["loop_us_per_sim_ms_engine"],
-        "engine_us_per_sim_ms_free": t45["engine_us_per_sim_ms_engine"],
+    figures = {
+        "arm_alone": full["plant_step_arm_only"]["median_us"],
+        "bare_engine_step": full["plant_step_engine"]["median_us"],
+        "loop_30s": full["loop_us_per_sim_ms_engine"],
+        "engine_30s": full["engine_us_per_sim_ms_engine"],
+        "loop_30s_traced": full["loop_us_per_sim_ms_engine_with_trace"],
+        "loop_8s": t8["loop_us_per_sim_ms_engine"],
+        "engine_8s": t8["engine_us_per_sim_ms_engine"],
+        "loop_4_5s": t45["loop_us_per_sim_ms_engine"],
+        "engine_4_5s": t45["engine_us_per_sim_ms_engine"],
     }
+    return {"bench": full, "loop_only_t_end_8": t8, "loop_only_t_end_4_5": t45}, figures
 
 
-def batch_throughput(erector, runs=8):
+def ring_contact(f, key):
+    """The loop's (or engine's) cost in ring contact, 8-30 s: the 30 s run's less its
+    first 8 s, over the remaining 22 s."""
+    return (f[f"{key}_30s"] * 30.0 - f[f"{key}_8s"] * 8.0) / 22.0
+
+
+def mujoco_round(arm7, d7, arm6, d6, m, df, dc):
+    """One round of MuJoCo's mj_step figures (µs) and the contact counts it saw."""
+    f = {}
+    f["arm_alone_7dof"], _, _ = time_steps(arm7, d7)
+    f["arm_alone"], _, _ = time_steps(arm6, d6)
+    f["free"], ncf, _ = time_steps(m, df)
+    f["contact"], ncc, _ = time_steps(m, dc)
+    return f, max(ncf), (min(ncc), max(ncc))
+
+
+def batch_throughput(erector, runs=8, repeats=2):
     """runs/s of `erector montecarlo` (paper, `runs` runs of 30 s) with and without
     --traces, and of a third of the misalignment x slot sweep (shard 0/3: 9 of its 25
-    points, 30 s each), on 1 and 2 jobs (wall clock of the whole command)."""
+    points, 30 s each), on 1 and 2 jobs (wall clock of the whole command, the best of
+    `repeats`)."""
     out = []
 
     def timed(label, cmd, n, jobs):
-        d = tempfile.mkdtemp(prefix="erector-throughput-")
-        t = time.perf_counter()
-        sh(cmd + ["--jobs", str(jobs), "--quiet", "--force", "--out", d])
-        wall = time.perf_counter() - t
-        subprocess.run(["rm", "-rf", d])
+        wall = math.inf
+        for _ in range(repeats):  # the best of `repeats` (the VM's neighbours only add time)
+            d = tempfile.mkdtemp(prefix="erector-throughput-")
+            t = time.perf_counter()
+            sh(cmd + ["--jobs", str(jobs), "--quiet", "--force", "--out", d])
+            wall = min(wall, time.perf_counter() - t)
+            subprocess.run(["rm", "-rf", d])
         out.append({"batch": label, "jobs": jobs, "runs": n, "wall_s": wall,
                     "runs_per_s": n / wall, "runs_per_s_per_core": n / wall / jobs,
                     "command": " ".join(cmd + ["--jobs", str(jobs)])})
@@ -420,10 +438,10 @@ def main():
     ap.add_argument("--scene-xml", default="results/bench_mujoco_scene.xml")
     ap.add_argument("--no-batch", action="store_true", help="skip the batch throughput")
     ap.add_argument("--mc-runs", type=int, default=8)
+    ap.add_argument("--rounds", type=int, default=2, help="rounds of MuJoCo then erector")
     a = ap.parse_args()
 
-    res = {"machine": f"{cpu()}, {os.cpu_count()} cores", "mujoco": mujoco.__version__,
-           "load_before": load()}
+    res = {"machine": f"{cpu()}, {os.cpu_count()} cores", "mujoco": mujoco.__version__}
     res["model_check"] = check_model(a.erector)
     mc = res["model_check"]
     print(f"MuJoCo {mujoco.__version__} against `erector model inspect` at q = 0: "
@@ -437,32 +455,40 @@ def main():
     open(a.scene_xml, "w").write(xml)
     df = free_state(m)
     dc = contact_state(m)
-    mj = {}
-    mj["arm_alone_7dof_us"], _, _ = time_steps(arm7, d7)
-    mj["arm_alone_us"], _, _ = time_steps(arm6, d6)
-    mj["free_us"], ncf, _ = time_steps(m, df)
-    mj["contact_us"], ncc, _ = time_steps(m, dc)
-    mj["free_ncon_max"] = max(ncf)
+    # rounds of MuJoCo then erector, alternated; every figure is the best of the rounds
+    rounds = []
+    for _ in range(a.rounds):
+        r = {"load_before": load()}
+        r["mujoco"], free_ncon, contact_ncon = mujoco_round(arm7, d7, arm6, d6, m, df, dc)
+        r["load_after_mujoco"] = load()
+        r["erector_raw"], r["erector"] = erector_bench(a.erector)
+        r["load_after_erector"] = load()
+        rounds.append(r)
+    res["rounds"] = rounds
+    mjb = {k: min(r["mujoco"][k] for r in rounds) for k in rounds[0]["mujoco"]}
+    eb = {k: min(r["erector"][k] for r in rounds) for k in rounds[0]["erector"]}
+    eb["loop_ring_contact"] = ring_contact(eb, "loop")
+    eb["engine_ring_contact"] = ring_contact(eb, "engine")
+    mj = dict(mjb)
+    mj["free_ncon_max"] = free_ncon
+    mj["contact_ncon_range_at_batch_ends"] = contact_ncon
     mj["contact_census"] = contact_census(m, dc)
     mj["model"] = {"nbody": int(m.nbody), "nv": int(m.nv), "ngeom": int(m.ngeom), "nu": int(m.nu),
                    "solver": int(m.opt.solver), "iterations": int(m.opt.iterations),
                    "tolerance": float(m.opt.tolerance), "integrator": int(m.opt.integrator),
                    "timestep": float(m.opt.timestep)}
-    res["mujoco_step"] = mj
-    res["load_after_mujoco"] = load()
-    res["erector"] = erector_bench(a.erector)
-    res["load_after_erector"] = load()
-    e = res["erector"]
-    b = e["bench"]
+    res["mujoco_us"] = mj
+    res["erector_us"] = eb
     ratios = {
-        "loop_ring_contact_over_mujoco_contact": e["loop_us_per_sim_ms_ring_contact"] / mj["contact_us"],
-        "loop_whole_run_over_mujoco_contact": b["loop_us_per_sim_ms_engine"] / mj["contact_us"],
-        "engine_ring_contact_over_mujoco_contact": e["engine_us_per_sim_ms_ring_contact"] / mj["contact_us"],
-        "loop_free_over_mujoco_free": e["loop_us_per_sim_ms_free"] / mj["free_us"],
-        "engine_free_over_mujoco_free": e["engine_us_per_sim_ms_free"] / mj["free_us"],
-        "bare_engine_step_over_mujoco_free": b["plant_step_engine"]["median_us"] / mj["free_us"],
-        "arm_alone_over_mujoco_arm_alone": b["plant_step_arm_only"]["median_us"] / mj["arm_alone_us"],
-        "traced_over_untraced_loop": b["loop_us_per_sim_ms_engine_with_trace"] / b["loop_us_per_sim_ms_engine"],
+        "loop_ring_contact_over_mujoco_contact": eb["loop_ring_contact"] / mj["contact"],
+        "engine_ring_contact_over_mujoco_contact": eb["engine_ring_contact"] / mj["contact"],
+        "loop_whole_run_over_mujoco_contact": eb["loop_30s"] / mj["contact"],
+        "engine_whole_run_over_mujoco_contact": eb["engine_30s"] / mj["contact"],
+        "loop_free_over_mujoco_free": eb["loop_4_5s"] / mj["free"],
+        "engine_free_over_mujoco_free": eb["engine_4_5s"] / mj["free"],
+        "bare_engine_step_over_mujoco_free": eb["bare_engine_step"] / mj["free"],
+        "arm_alone_over_mujoco_arm_alone": eb["arm_alone"] / mj["arm_alone"],
+        "traced_over_untraced_loop": eb["loop_30s_traced"] / eb["loop_30s"],
     }
     res["ratios"] = ratios
     if not a.no_batch:
@@ -474,34 +500,35 @@ def main():
 
     cc = mj["contact_census"]
     rows = [
-        ("arm alone (6 joints, no gravity, at rest)", b["plant_step_arm_only"]["median_us"],
-         "rapier multibody step", mj["arm_alone_us"], "`mj_step`"),
-        ("free scene, bare engine step", b["plant_step_engine"]["median_us"],
-         "`world.step()` at rest", mj["free_us"], f"`mj_step`, {mj['free_ncon_max']} contacts"),
-        ("free phase (0-4.5 s), full loop", e["loop_us_per_sim_ms_free"],
-         "loop per simulated ms", mj["free_us"], "`mj_step`"),
-        ("free phase (0-4.5 s), engine step in it", e["engine_us_per_sim_ms_free"],
-         "`world.step()` in the loop", mj["free_us"], "`mj_step`"),
-        ("ring contact (8-30 s), full loop", e["loop_us_per_sim_ms_ring_contact"],
-         "loop per simulated ms", mj["contact_us"],
+        ("arm alone (6 joints, no gravity, at rest)", eb["arm_alone"],
+         "rapier multibody step", mj["arm_alone"], "`mj_step`"),
+        ("free scene, bare engine step", eb["bare_engine_step"],
+         "`world.step()` at rest", mj["free"], f"`mj_step`, {mj['free_ncon_max']} contacts"),
+        ("free phase (0-4.5 s), full loop", eb["loop_4_5s"],
+         "loop per simulated ms", mj["free"], "`mj_step`"),
+        ("free phase (0-4.5 s), engine step in it", eb["engine_4_5s"],
+         "`world.step()` in the loop", mj["free"], "`mj_step`"),
+        ("ring contact (8-30 s), full loop", eb["loop_ring_contact"],
+         "loop per simulated ms", mj["contact"],
          f"`mj_step`, {cc['min']}-{cc['max']} contacts"),
-        ("ring contact (8-30 s), engine step in it", e["engine_us_per_sim_ms_ring_contact"],
-         "`world.step()` in the loop", mj["contact_us"], "`mj_step`"),
-        ("whole paper run (0-30 s), full loop", b["loop_us_per_sim_ms_engine"],
-         "loop per simulated ms", mj["contact_us"], "`mj_step` in contact"),
-        ("whole paper run, engine step in it", b["engine_us_per_sim_ms_engine"],
-         "`world.step()` in the loop", mj["contact_us"], "`mj_step` in contact"),
-        ("whole paper run, full loop with the trace", b["loop_us_per_sim_ms_engine_with_trace"],
-         "loop per simulated ms", mj["contact_us"], "`mj_step` in contact"),
+        ("ring contact (8-30 s), engine step in it", eb["engine_ring_contact"],
+         "`world.step()` in the loop", mj["contact"], "`mj_step`"),
+        ("whole paper run (0-30 s), full loop", eb["loop_30s"],
+         "loop per simulated ms", mj["contact"], "`mj_step` in contact"),
+        ("whole paper run, engine step in it", eb["engine_30s"],
+         "`world.step()` in the loop", mj["contact"], "`mj_step` in contact"),
+        ("whole paper run, full loop with the trace", eb["loop_30s_traced"],
+         "loop per simulated ms", mj["contact"], "`mj_step` in contact"),
     ]
     print("| what | erector (µs) | erector: of what | MuJoCo (µs) | MuJoCo: of what | erector / MuJoCo |")
     print("|---|---|---|---|---|---|")
     for what, ev, eo, mv, mo in rows:
         print(f"| {what} | {ev:.2f} | {eo} | {mv:.2f} | {mo} | {ev / mv:.2f} × |")
-    print(f"\nMuJoCo arm alone with the 7th joint (q0) free: {mj['arm_alone_7dof_us']:.2f} µs. "
+    print(f"\nMuJoCo arm alone with the 7th joint (q0) free: {mj['arm_alone_7dof']:.2f} µs. "
           f"Traced / untraced loop: {ratios['traced_over_untraced_loop']:.2f} ×. "
-          f"Contacts in MuJoCo's contact scene: median {cc['median']}, at the end {cc['at_end_by_source']}; "
-          f"Newton iterations median {cc['newton_iterations_median']}, max {cc['newton_iterations_max']}.")
+          f"Contacts in MuJoCo's contact scene: {cc['histogram']}, at the end {cc['at_end_by_source']}; "
+          f"Newton iterations median {cc['newton_iterations_median']}, max {cc['newton_iterations_max']}; "
+          f"ring normal force median {cc['ring_normal_force_n']['median']:.0f} N.")
     if "batch" in res:
         print("\n| batch | jobs | runs | wall (s) | runs/s | runs/s per core | scaling 1 → 2 |")
         print("|---|---|---|---|---|---|---|")
@@ -510,9 +537,13 @@ def main():
             sc = f"{r['runs_per_s'] / one[r['batch']]:.2f} ×" if r["jobs"] == 2 else ""
             print(f"| `{r['batch']}` | {r['jobs']} | {r['runs']} | {r['wall_s']:.2f} | "
                   f"{r['runs_per_s']:.2f} | {r['runs_per_s_per_core']:.2f} | {sc} |")
-    print(f"\nload (1, 5, 15 min): before {' '.join(res['load_before'])}, after MuJoCo "
-          f"{' '.join(res['load_after_mujoco'])}, after erector bench {' '.join(res['load_after_erector'])}"
-          + (f", after the batches {' '.join(res['load_after_batch'])}" if "batch" in res else ""))
+    for k, r in enumerate(rounds):
+        print(f"round {k}: load (1, 5, 15 min) before {' '.join(r['load_before'])}, after MuJoCo "
+              f"{' '.join(r['load_after_mujoco'])}, after erector {' '.join(r['load_after_erector'])}; "
+              f"MuJoCo contact {r['mujoco']['contact']:.2f} µs, erector loop (30 s run) "
+              f"{r['erector']['loop_30s']:.2f} µs")
+    if "batch" in res:
+        print(f"after the batches: load {' '.join(res['load_after_batch'])}")
 
 
 if __name__ == "__main__":
