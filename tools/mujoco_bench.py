@@ -13,7 +13,7 @@ in a virtual environment of its own:
 Run from the crate root. Writes results/bench_mujoco.json and results/bench_mujoco_scene.xml
 (the MuJoCo scene as compiled, for a reader to judge the equivalence) and prints the
 Markdown tables of results/bench.md's section "Side by side with MuJoCo". Takes about
-6 minutes on 2 quiet cores (the batches about 3 of them).
+3 minutes on 2 quiet cores (two thirds of it the batches).
 
 What each side simulates (the equivalence, stated again in results/bench.md):
 - the arm: models/erector.urdf compiled by MuJoCo's own URDF compiler (its mass matrix and
@@ -391,31 +391,32 @@ def mujoco_round(arm7, d7, arm6, d6, m, df, dc):
     return f, max(ncf), (min(ncc), max(ncc))
 
 
-def batch_throughput(erector, runs=8, repeats=2):
+def batch_throughput(erector, runs=8, repeats=3):
     """runs/s of `erector montecarlo` (paper, `runs` runs of 30 s) with and without
-    --traces, and of a third of the misalignment x slot sweep (shard 0/3: 9 of its 25
-    points, 30 s each), on 1 and 2 jobs (wall clock of the whole command, the best of
-    `repeats`)."""
-    out = []
-
-    def timed(label, cmd, n, jobs):
-        wall = math.inf
-        for _ in range(repeats):  # the best of `repeats` (the VM's neighbours only add time)
+    --traces, and of a third of the misalignment x slot sweep (shard 1/3: 8 of its 25
+    points, 30 s each, so that 2 jobs get 4 each), on 1 and 2 jobs: the wall clock of the
+    whole command, the best of `repeats` rounds through every case (a neighbour's burst
+    then hits one round of each, not every repeat of one case)."""
+    mc = [erector, "montecarlo", PAPER, "--runs", str(runs)]
+    cases = []
+    for jobs in (1, 2):
+        cases.append(("montecarlo", mc, runs, jobs))
+        cases.append(("montecarlo --traces", mc + ["--traces"], runs, jobs))
+        cases.append(("sweep (shard 1/3)", [erector, "sweep", SWEEP, "--shard", "1/3"],
+                      len(range(1, 25, 3)), jobs))
+    walls = [[] for _ in cases]
+    for _ in range(repeats):
+        for k, (_, cmd, _, jobs) in enumerate(cases):
             d = tempfile.mkdtemp(prefix="erector-throughput-")
             t = time.perf_counter()
             sh(cmd + ["--jobs", str(jobs), "--quiet", "--force", "--out", d])
-            wall = min(wall, time.perf_counter() - t)
+            walls[k].append(time.perf_counter() - t)
             subprocess.run(["rm", "-rf", d])
-        out.append({"batch": label, "jobs": jobs, "runs": n, "wall_s": wall,
-                    "runs_per_s": n / wall, "runs_per_s_per_core": n / wall / jobs,
-                    "command": " ".join(cmd + ["--jobs", str(jobs)])})
-
-    mc = [erector, "montecarlo", PAPER, "--runs", str(runs)]
-    sweep_runs = len(range(0, 25, 3))
-    for jobs in (1, 2):
-        timed("montecarlo", mc, runs, jobs)
-        timed("montecarlo --traces", mc + ["--traces"], runs, jobs)
-        timed("sweep (shard 0/3)", [erector, "sweep", SWEEP, "--shard", "0/3"], sweep_runs, jobs)
+    out = []
+    for (label, cmd, n, jobs), w in zip(cases, walls):
+        out.append({"batch": label, "jobs": jobs, "runs": n, "wall_s": min(w), "walls_s": w,
+                    "runs_per_s": n / min(w), "runs_per_s_per_core": n / min(w) / jobs,
+                    "command": " ".join(["erector"] + cmd[1:] + ["--jobs", str(jobs)])})
     return out
 
 
