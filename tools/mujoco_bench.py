@@ -439,7 +439,7 @@ def main():
     ap.add_argument("--scene-xml", default="results/bench_mujoco_scene.xml")
     ap.add_argument("--no-batch", action="store_true", help="skip the batch throughput")
     ap.add_argument("--mc-runs", type=int, default=8)
-    ap.add_argument("--rounds", type=int, default=2, help="rounds of MuJoCo then erector")
+    ap.add_argument("--rounds", type=int, default=3, help="rounds of MuJoCo then erector")
     a = ap.parse_args()
 
     res = {"machine": f"{cpu()}, {os.cpu_count()} cores", "mujoco": mujoco.__version__}
