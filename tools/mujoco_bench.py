@@ -13,7 +13,7 @@ in a virtual environment of its own:
 Run from the crate root. Writes results/bench_mujoco.json and results/bench_mujoco_scene.xml
 (the MuJoCo scene as compiled, for a reader to judge the equivalence) and prints the
 Markdown tables of results/bench.md's section "Side by side with MuJoCo". Takes about
-3 minutes on 2 quiet cores (two thirds of it the batches).
+2 minutes on 2 quiet cores (two thirds of it the batches).
 
 What each side simulates (the equivalence, stated again in results/bench.md):
 - the arm: models/erector.urdf compiled by MuJoCo's own URDF compiler (its mass matrix and
@@ -38,9 +38,10 @@ What each side simulates (the equivalence, stated again in results/bench.md):
   2 mm into the ring); erector's loop runs its controller, sensors and contact probes.
 - contact: frictionless (condim 1; erector's friction coefficient is 0), the same collision
   filter (robot against ring and tips, segment against ring and tips, nothing else).
-- solver: MuJoCo's defaults (Newton, 100 iterations, tolerance 1e-8, Euler, elliptic
-  cone irrelevant without friction), dt = 1 ms; erector: rapier's soft PGS with one
-  iteration (`sim.solver_iterations = 1`), dt = 1 ms, contact recycling within 2 mm.
+- solver: MuJoCo's defaults (Newton, at most 100 iterations, tolerance 1e-8, Euler; the
+  friction cone does not matter without friction), dt = 1 ms; erector: rapier's
+  soft-constraint solver with one iteration (`sim.solver_iterations = 1`), dt = 1 ms,
+  contact recycling within 2 mm.
 """
 import argparse
 import json
