@@ -36,6 +36,17 @@ fn run_seeded(
     (t, sum)
 }
 
+/// The names of the criteria a summary failed.
+fn failed(sum: &serde_json::Value) -> Vec<&str> {
+    sum["criteria"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|c| c["pass"] == false)
+        .map(|c| c["name"].as_str().unwrap())
+        .collect()
+}
+
 /// A flange sensor as wrong as it gets without failing its supervision: 3 kN of bias on
 /// every force axis and 200 N of noise.
 const BAD_FT: [&str; 2] = [
@@ -94,13 +105,7 @@ fn the_sensorless_scenario_places_the_segment_on_the_estimate_alone() {
     let sc = "scenarios/paper_sensorless.toml";
     for seed in [None, Some(MC_RUN0)] {
         let (_, sum) = run_seeded("placement", sc, "30", &[], seed);
-        let failed: Vec<&str> = sum["criteria"]
-            .as_array()
-            .unwrap()
-            .iter()
-            .filter(|c| c["pass"] == false)
-            .map(|c| c["name"].as_str().unwrap())
-            .collect();
+        let failed = failed(&sum);
         assert!(failed.is_empty(), "seed {seed:?}: failed {failed:?}");
         // the headline metrics judge the wrench the loop closed on, the estimate (they read
         // 0 N while they looked at the unused F/T channel)
@@ -117,12 +122,6 @@ fn the_sensorless_scenario_places_the_segment_on_the_estimate_alone() {
     ];
     let (_, sum) = run_seeded("paper_gains", sc, "30", &paper_gains, Some(MC_RUN0));
     // it fails as measured: a stable run that loses the ring (not some other breakage)
-    let failed: Vec<&str> = sum["criteria"]
-        .as_array()
-        .unwrap()
-        .iter()
-        .filter(|c| c["pass"] == false)
-        .map(|c| c["name"].as_str().unwrap())
-        .collect();
+    let failed = failed(&sum);
     assert_eq!(failed, ["ring_held"], "the paper's gains on the estimate");
 }

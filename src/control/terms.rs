@@ -27,11 +27,13 @@ impl Controller {
         let (mut J, mut jdqd) = (J, jdqd);
         let r = x_wt.rot * self.control_offset_T;
         self.fill_redundant_terms(q, qd, &r);
+        // with more than six free joints the twist is over all of them (once an update)
+        let red_twist = self.redundant.as_ref().map(|red| red.twist());
         if self.control_offset_T != V3::zeros() {
             // a point r from T: v_F = v_T + ω × r, a_F = a_T + α × r + ω × (ω × r), with ω
             // of every free joint
-            let w = match &self.redundant {
-                Some(red) => red.twist().fixed_rows::<3>(3).into_owned(),
+            let w = match &red_twist {
+                Some(t) => t.fixed_rows::<3>(3).into_owned(),
                 None => J.fixed_rows::<3>(3) * qd6,
             };
             let rx = r.cross_matrix();
@@ -41,7 +43,7 @@ impl Controller {
                 jdqd.fixed_rows::<3>(0) + jdqd.fixed_rows::<3>(3).cross(&r) + w.cross(&w.cross(&r));
             jdqd.fixed_rows_mut::<3>(0).copy_from(&a_lin);
         }
-        let twist = self.redundant.as_ref().map_or(J * qd6, |red| red.twist());
+        let twist = red_twist.unwrap_or_else(|| J * qd6);
         Terms {
             J,
             D,

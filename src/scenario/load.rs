@@ -181,55 +181,40 @@ pub fn apply_sets_as(
         let mut t = &mut table;
         for (i, p) in parts.iter().enumerate() {
             if i + 1 == parts.len() {
-                match t.get_mut(*p) {
-                    Some(slot) => {
-                        // the value must fit its key: checked here so that the message
-                        // names the --set that is wrong
-                        *slot = value.clone();
-                        let probe = toml::to_string(&table)
-                            .ok()
-                            .map(|text| toml::from_str::<Scenario>(&text));
-                        if let Some(Err(e)) = probe {
-                            return Err(err(file, format!("{label} {s}: {}", e.message())));
-                        }
-                        break;
-                    }
-                    None if option_key(key) => {
-                        t.insert(p.to_string(), value.clone());
-                        // as above: the value must fit its key, named in the message
-                        let probe = toml::to_string(&table)
-                            .ok()
-                            .map(|text| toml::from_str::<Scenario>(&text));
-                        if let Some(Err(e)) = probe {
-                            return Err(err(file, format!("{label} {s}: {}", e.message())));
-                        }
-                        break;
-                    }
-                    None => {
-                        let valid: Vec<&str> = t.keys().map(|k| k.as_str()).collect();
-                        let near = valid
-                            .iter()
-                            .min_by_key(|k| edit_distance(p, k))
-                            .filter(|k| edit_distance(p, k) <= k.len().max(3) / 2 + 1);
-                        let hint = near
-                            .map(|k| {
-                                format!(
-                                    ": did you mean `{}`?",
-                                    parts[..i]
-                                        .iter()
-                                        .chain([k])
-                                        .copied()
-                                        .collect::<Vec<_>>()
-                                        .join(".")
-                                )
-                            })
-                            .unwrap_or_default();
-                        return Err(err(
-                            file,
-                            format!("{label} {key}: no such key in the scenario{hint}"),
-                        ));
-                    }
+                if !t.contains_key(*p) && !option_key(key) {
+                    let valid: Vec<&str> = t.keys().map(|k| k.as_str()).collect();
+                    let near = valid
+                        .iter()
+                        .min_by_key(|k| edit_distance(p, k))
+                        .filter(|k| edit_distance(p, k) <= k.len().max(3) / 2 + 1);
+                    let hint = near
+                        .map(|k| {
+                            format!(
+                                ": did you mean `{}`?",
+                                parts[..i]
+                                    .iter()
+                                    .chain([k])
+                                    .copied()
+                                    .collect::<Vec<_>>()
+                                    .join(".")
+                            )
+                        })
+                        .unwrap_or_default();
+                    return Err(err(
+                        file,
+                        format!("{label} {key}: no such key in the scenario{hint}"),
+                    ));
                 }
+                // a known key or an optional one: the value must fit it, checked here so
+                // that the message names the --set that is wrong
+                t.insert(p.to_string(), value.clone());
+                let probe = toml::to_string(&table)
+                    .ok()
+                    .map(|text| toml::from_str::<Scenario>(&text));
+                if let Some(Err(e)) = probe {
+                    return Err(err(file, format!("{label} {s}: {}", e.message())));
+                }
+                break;
             } else {
                 t = match t.get_mut(*p) {
                     Some(toml::Value::Table(inner)) => inner,
