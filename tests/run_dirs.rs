@@ -324,3 +324,41 @@ fn io_failures_name_their_path_and_exit_74() {
     assert!(!stderr(&o).contains("urdf"));
     let _ = std::fs::remove_dir_all(&t);
 }
+
+/// A finished run's start as the replay and the figures rebuild it (`RunStart`) is the run's
+/// own: with `robot.place_at_slot` (a segment 5 cm nearer the axis, solved into its slot) the
+/// rebuilt start pose is the trace's first row within 1e-9 m (the solve's tolerance is
+/// 1e-12; the trace rounds nothing). It took the unsolved pose before, 4.9 cm off.
+#[test]
+fn a_runs_start_is_rebuilt_as_the_run_had_it() {
+    let d = common::fresh_tmp("run_dirs", "place_at_slot");
+    let o = common::erector(&[
+        "run",
+        "scenarios/paper.toml",
+        "--quiet",
+        "--set",
+        "robot.place_at_slot=true",
+        "--set",
+        "segment.r1_m=2.30",
+        "--set",
+        "segment.r2_m=2.45",
+        "--set",
+        "sim.t_end_s=0.5",
+        "--out",
+        common::s(&d),
+    ]);
+    assert!(
+        matches!(o.status.code(), Some(0 | 1)),
+        "{}",
+        common::stderr(&o)
+    );
+    let start = erector::sim::RunStart::of(&d).unwrap();
+    let t = erector::trace::Trace::read(&d.join("trace.csv")).unwrap();
+    let row = &t.rows[0];
+    let p = start.X_WT0.translation.vector;
+    for (k, c) in ["seg_x_m", "seg_y_m", "seg_z_m"].iter().enumerate() {
+        let v = row[t.col(c).unwrap()];
+        assert!((v - p[k]).abs() < 1e-9, "{c}: trace {v}, rebuilt {}", p[k]);
+    }
+    let _ = std::fs::remove_dir_all(&d);
+}

@@ -85,6 +85,23 @@ pub fn start_q(sc: &Scenario, m: &RobotModel, urdf: &Path) -> Result<Vec<crate::
     Ok(q)
 }
 
+/// The run's start configuration: [`start_q`], solved into the slot when
+/// `robot.place_at_slot` says (the one place both the setup and a finished run's
+/// [`crate::sim::RunStart`] take it from, so the replay's scene is the run's).
+pub fn start_configuration(
+    sc: &Scenario,
+    m: &RobotModel,
+    urdf: &Path,
+    locked: &[usize],
+) -> Result<Vec<crate::Real>, SetupError> {
+    let q = start_q(sc, m, urdf)?;
+    if !sc.robot.place_at_slot {
+        return Ok(q);
+    }
+    let frame = m.frame_id(&sc.robot.segment_link)?;
+    place_at_slot(m, sc, frame, &q, locked)
+}
+
 /// The free joints must move the segment along all six task axes at the start: the
 /// segment frame's Jacobian over them has rank 6 (its smallest singular value over 1e-6 of
 /// its largest; the controller's damped inverse would hold a singular direction forever).
@@ -138,7 +155,7 @@ pub(super) fn check_start_limits(
 /// `robot.place_at_slot`: Newton on the free joints (from `q`) until the segment frame T has
 /// its centre of gravity at the sector's `x_c` from the tunnel axis on the slot's centre
 /// line (angle q0), axes radial/axial/tangential, at the axial position it starts at.
-pub(super) fn place_at_slot(
+fn place_at_slot(
     m: &RobotModel,
     sc: &Scenario,
     frame: usize,

@@ -49,7 +49,10 @@ impl RunStart {
         let segment_frame = model
             .frame_id(&sc.robot.segment_link)
             .map_err(|e| input(format!("{}: robot.segment_link: {e}", sc_path.display())))?;
-        let q = crate::sim::setup::start_q(&sc, &model, &urdf).map_err(|e| input(e.to_string()))?;
+        let setup = |e: crate::sim::SetupError| input(e.to_string());
+        let locked = crate::sim::setup::locked_joints(&sc, &model, &urdf).map_err(setup)?;
+        let q =
+            crate::sim::setup::start_configuration(&sc, &model, &urdf, &locked).map_err(setup)?;
         let mut data = DynData::new(&model);
         kinematics::forward_kinematics(&model, &mut data, &q);
         let X_WT0 = iso(&kinematics::frame_pose(&model, &data, segment_frame));

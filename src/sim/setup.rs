@@ -11,8 +11,8 @@ use crate::sensor::effort::EffortSensors;
 use nalgebra::Vector3;
 use std::path::{Path, PathBuf};
 
-pub use super::joints::start_q;
-use super::joints::{check_start_limits, check_task_rank, locked_joints, place_at_slot};
+use super::joints::{check_start_limits, check_task_rank};
+pub use super::joints::{locked_joints, start_configuration, start_q};
 
 #[derive(Debug, thiserror::Error)]
 pub enum SetupError {
@@ -182,11 +182,7 @@ pub fn try_build(sc: &Scenario, urdf_path: &Path) -> Result<Built, SetupError> {
     } else {
         (nominal.clone(), None)
     };
-    let mut q = start_q(sc, &nominal, urdf_path)?;
-    if sc.robot.place_at_slot {
-        let frame = nominal.frame_id(&sc.robot.segment_link)?;
-        q = place_at_slot(&nominal, sc, frame, &q, &locked)?;
-    }
+    let q = start_configuration(sc, &nominal, urdf_path, &locked)?;
     check_start_limits(sc, &nominal, &q)?;
     check_task_rank(
         sc,
