@@ -2,7 +2,7 @@
 //! terms, the controller update, the bare engine step and a slice of the full loop.
 //! `cargo bench --bench kernels`; the figures in results/bench.md come from `erector bench`.
 use criterion::{criterion_group, criterion_main, Criterion};
-use erector::control::Controller;
+use erector::control::HybridController as Controller;
 use erector::dynamics::{self, crba::crba, jacobian, DynData};
 use erector::scenario::load_scenario;
 use erector::sim;
@@ -50,7 +50,11 @@ fn kernels(c: &mut Criterion) {
     c.bench_function("all model terms, one pass", |bch| {
         bch.iter(|| black_box(jacobian::all_terms(&m, &mut d, &next(), &qd, seg)[0]))
     });
-    let mut ctrl = Controller::new(m.clone(), &sc.controller, b.controller_setup());
+    let mut ctrl = Controller::new(
+        m.clone(),
+        &sc.controller,
+        erector::control::builtin::setup(&b),
+    );
     let mut meas =
         erector::sim::fixtures::bench_measurements(&b, &erector::sim::fixtures::BENCH_Q, &qd);
     c.bench_function("controller update", |bch| {
@@ -76,12 +80,16 @@ fn full_loop(c: &mut Criterion) {
     g.bench_function("paper run, first 100 simulated ms", |bch| {
         bch.iter_batched(
             || sim::build(&sc, &urdf).expect("build"),
-            |mut b| {
+            |b| {
                 black_box(
-                    sim::run::run(&mut b, None, |_| {})
-                        .expect("run")
-                        .summary
-                        .steps,
+                    sim::run::run(
+                        erector::control::simulation(b),
+                        &mut erector::trace::NoTrace,
+                        |_| {},
+                    )
+                    .expect("run")
+                    .summary
+                    .steps,
                 )
             },
             criterion::BatchSize::LargeInput,

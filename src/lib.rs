@@ -34,8 +34,9 @@ pub const LAYERS: &[&[&str]] = &[
     &["model", "trace", "report"],
     &["dynamics", "scenario"],
     &["scene", "sensor", "output"],
-    &["control", "plant"],
+    &["plant"],
     &["sim"],
+    &["control"],
     &["batch", "replay", "figures", "ring"],
     &["cli"],
 ];

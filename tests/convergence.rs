@@ -12,8 +12,14 @@ fn run(sets: &[String]) -> Summary {
     all.push("sim.t_end_s=16".into());
     let sc = load_scenario(path.as_ref(), &all).unwrap();
     let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
-    let mut b = sim::build(&sc, &urdf).unwrap();
-    sim::run::run(&mut b, None, |_| {}).unwrap().summary
+    let b = sim::build(&sc, &urdf).unwrap();
+    sim::run::run(
+        erector::control::simulation(b),
+        &mut erector::trace::NoTrace,
+        |_| {},
+    )
+    .unwrap()
+    .summary
 }
 
 /// 7, 8, 9 and 24 facets (8 and 24 put a facet edge 10 mm from the tips; the former compound

@@ -75,7 +75,7 @@ fn controller_update_does_not_allocate() {
 }
 
 fn controller_update_does_not_allocate_with(locked: Vec<usize>) {
-    use erector::control::{Controller, ControllerSetup, CylinderGeometry};
+    use erector::control::{ControllerSetup, CylinderGeometry, HybridController as Controller};
     use erector::scenario::Scenario;
     use erector::sensor::{FtReading, Measurements};
     use nalgebra::Vector3;
@@ -168,7 +168,7 @@ fn engine_observer(entering: bool) {
     }
 }
 
-/// The real loop (`sim::run::Runner`: sensors, controller, metrics, trace row, plant step)
+/// The real loop (`sim::Simulation`: sensors, controller, metrics, trace row, plant step)
 /// for 300 steps from 9 s, in contact with the ring and both tips, in each contact mode.
 /// Rapier's own `world.step()` is not counted (it allocates inside: its solver buffers are
 /// rebuilt every step, beyond this crate's reach); every other allocation must be one of
@@ -183,15 +183,14 @@ fn the_loop_around_the_engine_does_not_allocate() {
         let mut sc = load_scenario(path.as_ref(), &[]).unwrap();
         sc.contact = mode;
         let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
-        let mut b = sim::build(&sc, &urdf).unwrap();
-        let schema = sim::run::trace_schema(&b);
+        let b = sim::build(&sc, &urdf).unwrap();
+        let mut r = erector::control::simulation(b);
+        let schema = r.trace_schema();
         let dir = std::env::temp_dir().join(format!("erector-alloc-{}", std::process::id()));
         std::fs::create_dir_all(&dir).unwrap();
         let mut tw = erector::trace::TraceWriter::create(&dir.join("t.csv"), &schema).unwrap();
-        let mut r = sim::run::Runner::new(&mut b);
-        let mut progress = |_| {};
         while r.t() < 9.0 {
-            assert!(r.advance(Some(&mut tw), &mut progress).unwrap());
+            assert!(r.advance(&mut tw).unwrap());
         }
         let truth = r.plant().truth();
         assert!(
@@ -204,7 +203,7 @@ fn the_loop_around_the_engine_does_not_allocate() {
         sizes_reset();
         let before = allocs();
         for _ in 0..300 {
-            assert!(r.advance(Some(&mut tw), &mut progress).unwrap());
+            assert!(r.advance(&mut tw).unwrap());
         }
         let total = allocs() - before;
         let engine = ENGINE_ALLOCS.with(|c| c.get());

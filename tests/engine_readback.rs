@@ -1,8 +1,10 @@
 //! What the engine reports, read back correctly (issue 14, item 6): the cylinders' own
 //! force at any solver iteration count, friction in the contact wrench, the tips that act
 //! decided at every sample, and joint speeds judged against the URDF's limits.
+use erector::control::simulation;
 use erector::scenario::load_scenario;
-use erector::sim::{self, run::Runner};
+use erector::sim;
+use erector::trace::NoTrace;
 
 fn paper(sets: &[&str]) -> erector::sim::Built {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
@@ -24,10 +26,10 @@ fn paper(sets: &[&str]) -> erector::sim::Built {
 #[test]
 fn cylinder_force_equals_the_tip_force_at_any_iteration_count() {
     for it in [1, 2, 4] {
-        let mut b = paper(&[&format!("sim.solver_iterations={it}"), "sim.t_end_s=7"]);
-        let mut r = Runner::new(&mut b);
+        let b = paper(&[&format!("sim.solver_iterations={it}"), "sim.t_end_s=7"]);
+        let mut r = simulation(b);
         let mut worst: f64 = 0.0;
-        while r.advance(None, &mut |_| {}).unwrap() {
+        while r.advance(&mut NoTrace).unwrap() {
             let t = r.t();
             if t > 6.0 {
                 let tr = r.plant().truth();
@@ -54,7 +56,7 @@ fn cylinder_force_equals_the_tip_force_at_any_iteration_count() {
 /// its loss and the free tips after.
 #[test]
 fn a_tip_carries_only_its_contact_reaction() {
-    let mut b = paper(&[
+    let b = paper(&[
         "contact=\"analytic\"",
         "faults.tip_retreat.enabled=true",
         // undamped tips: the last contact step before the loss carries a force (with the
@@ -62,9 +64,9 @@ fn a_tip_carries_only_its_contact_reaction() {
         "analytic.tips.de_n_s_m=0",
         "sim.t_end_s=6.5",
     ]);
-    let mut r = Runner::new(&mut b);
+    let mut r = simulation(b);
     let (mut touching, mut free) = (0, 0);
-    while r.advance(None, &mut |_| {}).unwrap() {
+    while r.advance(&mut NoTrace).unwrap() {
         let tr = r.plant().truth();
         for a in 0..tr.n_tips() {
             let (applied, contact) = (tr.tip_applied_force(a), tr.tip(a).force_W);
@@ -90,11 +92,11 @@ fn a_tip_carries_only_its_contact_reaction() {
 fn friction_reaches_the_contact_wrench() {
     let mut out = vec![];
     for mu in [0.0, 0.3] {
-        let mut b = paper(&[&format!("analytic.friction={mu}"), "sim.t_end_s=10"]);
+        let b = paper(&[&format!("analytic.friction={mu}"), "sim.t_end_s=10"]);
         let n_r = b.plant.truth().layout().ring.face_normal_W();
-        let mut r = Runner::new(&mut b);
+        let mut r = simulation(b);
         let mut ratio: f64 = 0.0;
-        while r.advance(None, &mut |_| {}).unwrap() {
+        while r.advance(&mut NoTrace).unwrap() {
             if (8.5..9.5).contains(&r.t()) {
                 let f = r.plant().truth().ring().force_W;
                 let normal = f.dot(&n_r);
@@ -121,15 +123,19 @@ fn friction_reaches_the_contact_wrench() {
 /// hydraulics can do; a run past twice a limit stops as diverging, with the limit named.
 #[test]
 fn joint_speeds_are_judged_against_the_urdf_limits() {
-    let mut b = paper(&["sim.t_end_s=9"]);
-    let s = sim::run::run(&mut b, None, |_| {}).unwrap().summary;
+    let b = paper(&["sim.t_end_s=9"]);
+    let s = sim::run::run(simulation(b), &mut NoTrace, |_| {})
+        .unwrap()
+        .summary;
     assert!(
         s.speed_ratio_max > 0.3 && s.speed_ratio_max < 1.0,
         "{}",
         s.speed_ratio_max
     );
-    let mut b = paper(&["controller.force.p_f=20", "sim.t_end_s=7"]);
-    let s = sim::run::run(&mut b, None, |_| {}).unwrap().summary;
+    let b = paper(&["controller.force.p_f=20", "sim.t_end_s=7"]);
+    let s = sim::run::run(simulation(b), &mut NoTrace, |_| {})
+        .unwrap()
+        .summary;
     assert!(!s.stable);
     let why = s.stop_reason.unwrap();
     assert!(why.contains("URDF limit"), "{why}");
@@ -142,12 +148,12 @@ fn joint_speeds_are_judged_against_the_urdf_limits() {
 /// recycling off, 6.5e-9 m with the shipped 2 mm recycling; 1e-7 m bounds it.
 #[test]
 fn stroke_sensors_place_the_tips_where_the_engine_has_them() {
-    let mut b = paper(&["sim.t_end_s=9"]);
-    let setup = b.controller_setup();
-    let mut r = Runner::new(&mut b);
+    let b = paper(&["sim.t_end_s=9"]);
+    let setup = erector::control::builtin::setup(&b);
+    let mut r = simulation(b);
     let (mut along, mut side): (f64, f64) = (0.0, 0.0);
     let mut n = 0;
-    while r.advance(None, &mut |_| {}).unwrap() {
+    while r.advance(&mut NoTrace).unwrap() {
         let tr = r.plant().truth();
         let strokes: Vec<f64> = (0..tr.n_tips()).map(|a| tr.stroke(a)).collect();
         let mut tips = vec![nalgebra::Vector3::zeros(); strokes.len()];
@@ -166,13 +172,13 @@ fn stroke_sensors_place_the_tips_where_the_engine_has_them() {
 
 /// Runs `b` to its end; at every controller sample, `f(true strokes, stroke readings)`,
 /// the truth read before the sample's step.
-fn each_sample_strokes(b: &mut erector::sim::Built, mut f: impl FnMut(&[f64], &[f64])) {
-    let mut r = Runner::new(b);
+fn each_sample_strokes(b: erector::sim::Built, mut f: impl FnMut(&[f64], &[f64])) {
+    let mut r = simulation(b);
     loop {
         let tr = r.plant().truth();
         let truth: Vec<f64> = (0..tr.n_tips()).map(|a| tr.stroke(a)).collect();
         let t = r.t();
-        if !r.advance(None, &mut |_| {}).unwrap() {
+        if !r.advance(&mut NoTrace).unwrap() {
             break;
         }
         let m = r.measurements();
@@ -189,13 +195,13 @@ fn each_sample_strokes(b: &mut erector::sim::Built, mut f: impl FnMut(&[f64], &[
 #[test]
 fn stroke_readings_carry_bias_quantization_and_noise() {
     let (bias, q, noise) = (0.004, 0.001, 0.0005);
-    let mut b = paper(&[
+    let b = paper(&[
         &format!("stroke.bias_m={bias}"),
         &format!("stroke.quantization_m={q}"),
         "sim.t_end_s=9",
     ]);
     let (mut worst, mut n, mut distinct) = (0.0f64, 0, std::collections::BTreeSet::new());
-    each_sample_strokes(&mut b, |truth, read| {
+    each_sample_strokes(b, |truth, read| {
         for (s, &v) in truth.iter().zip(read) {
             // a whole number of steps (to the rounding of the multiplication)
             assert!(
@@ -218,13 +224,13 @@ fn stroke_readings_carry_bias_quantization_and_noise() {
         distinct.len()
     );
     // noise alone: the scatter about stroke + bias has the configured standard deviation
-    let mut b = paper(&[
+    let b = paper(&[
         &format!("stroke.bias_m={bias}"),
         &format!("stroke.noise_m={noise}"),
         "sim.t_end_s=6",
     ]);
     let (mut sum, mut sum2, mut n) = (0.0, 0.0, 0usize);
-    each_sample_strokes(&mut b, |truth, read| {
+    each_sample_strokes(b, |truth, read| {
         for (s, v) in truth.iter().zip(read) {
             let e = v - s - bias;
             sum += e;

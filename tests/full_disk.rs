@@ -57,10 +57,11 @@ fn a_full_disk_is_an_io_failure_and_leaves_no_result() {
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
     let sc = erector::scenario::load_scenario(path.as_ref(), &["sim.t_end_s=2".into()]).unwrap();
     let urdf = erector::sim::setup::resolve_urdf(&sc, path.as_ref());
-    let mut b = erector::sim::build(&sc, &urdf).unwrap();
-    let schema = erector::sim::run::trace_schema(&b);
+    let b = erector::sim::build(&sc, &urdf).unwrap();
+    let sim = erector::control::simulation(b);
+    let schema = sim.trace_schema();
     let mut w = erector::trace::TraceWriter::create(Path::new("/dev/full"), &schema).unwrap();
-    let e = match erector::sim::run::run(&mut b, Some(&mut w), |_| {}) {
+    let e = match erector::sim::run::run(sim, &mut w, |_| {}) {
         Ok(_) => w
             .finish()
             .map(|_| ())

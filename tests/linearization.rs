@@ -3,7 +3,7 @@
 //! Checked twice: through our own forward dynamics (to round-off), and through one step of
 //! the rapier multibody (to the engine's semi-implicit integration error).
 #![allow(non_snake_case)]
-use erector::control::Controller;
+use erector::control::HybridController as Controller;
 use erector::dynamics::{self, crba::crba, jacobian, DynData};
 use erector::plant::Multibody;
 use erector::scenario::load_scenario;
@@ -45,7 +45,7 @@ fn one_step_check(path: &str, point: &str) {
     let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
     let b = sim::build(&sc, &urdf).unwrap();
     let m = b.nominal.clone();
-    let setup = b.controller_setup();
+    let setup = erector::control::builtin::setup(&b);
     let seg = setup.segment_frame;
     let mut ctrl = Controller::new(m.clone(), &sc.controller, setup.clone());
     let mut meas = Measurements::new(7, setup.cylinders.p0_W.len());
@@ -130,7 +130,7 @@ fn the_constraint_frame_uses_the_tips_that_act_now() {
     let sc = load_scenario(path.as_ref(), &[]).unwrap();
     let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
     let b = sim::build(&sc, &urdf).unwrap();
-    let base = b.controller_setup();
+    let base = erector::control::builtin::setup(&b);
     let y = base.cylinders.p0_W[0].y;
     let tip = |deg: f64| {
         let mut p = around(deg.to_radians()) * 2.425;

@@ -12,8 +12,14 @@ fn run_paper(mode: ContactMode, model_error: bool, sets: &[&str]) -> Summary {
     let mut sc = load_scenario(path.as_ref(), &all).unwrap();
     sc.contact = mode;
     let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
-    let mut b = sim::build(&sc, &urdf).unwrap();
-    run(&mut b, None, |_| {}).unwrap().summary
+    let b = sim::build(&sc, &urdf).unwrap();
+    run(
+        erector::control::simulation(b),
+        &mut erector::trace::NoTrace,
+        |_| {},
+    )
+    .unwrap()
+    .summary
 }
 
 /// The paper's controller exactly (§3.7), on `paper.toml`'s scene and engine.

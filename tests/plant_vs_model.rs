@@ -325,8 +325,9 @@ fn limit_active_set_leaves_the_paper_trace_byte_identical() {
         let mut b = sim::build(&sc, &urdf).unwrap();
         b.plant.set_limit_active_set(active_set);
         let f = dir.join(format!("{active_set}.csv"));
-        let mut tw = erector::trace::TraceWriter::create(&f, &sim::run::trace_schema(&b)).unwrap();
-        let r = sim::run::run(&mut b, Some(&mut tw), |_| {}).unwrap();
+        let s = erector::control::simulation(b);
+        let mut tw = erector::trace::TraceWriter::create(&f, &s.trace_schema()).unwrap();
+        let r = sim::run::run(s, &mut tw, |_| {}).unwrap();
         tw.finish().unwrap();
         assert!(r.summary.pass, "the paper run passes");
         bytes.push(std::fs::read(&f).unwrap());

@@ -5,7 +5,7 @@ use crate::error::Error;
 use crate::output::RunDir;
 use crate::report::Summary;
 use crate::scenario::Scenario;
-use crate::sim::{self, run::trace_schema};
+use crate::sim;
 use crate::Real;
 use rayon::prelude::*;
 use std::path::Path;
@@ -136,6 +136,7 @@ pub fn run_jobs(
     urdf: &Path,
     jobs: usize,
     traces: Option<&Path>,
+    stop: &sim::StopFlag,
     done: &(dyn Fn(&RunRow) -> crate::error::Result<()> + Sync),
 ) -> anyhow::Result<Vec<RunRow>> {
     let pool = rayon::ThreadPoolBuilder::new()
@@ -144,12 +145,13 @@ pub fn run_jobs(
     let rows: Vec<Option<RunRow>> = pool.install(|| {
         list.par_iter()
             .map(|job| {
-                if sim::interrupted() {
+                if stop.raised() {
                     return Ok(None);
                 }
                 let index = job.index;
                 let sc = &job.scenario;
-                let mut b = sim::build(sc, urdf)?;
+                let b = sim::build(sc, urdf)?;
+                let simulation = crate::control::simulation(b).with_stop(stop.clone());
                 let dir = match traces {
                     Some(dir) => {
                         let d = RunDir::create(
@@ -163,10 +165,15 @@ pub fn run_jobs(
                     None => None,
                 };
                 let mut writer = match &dir {
-                    Some(d) => Some(d.trace_writer(&trace_schema(&b))?),
+                    Some(d) => Some(d.trace_writer(&simulation.trace_schema())?),
                     None => None,
                 };
-                let r = sim::run::run(&mut b, writer.as_mut(), |_| {})?;
+                let mut none = crate::trace::NoTrace;
+                let sink: &mut dyn crate::trace::Sink = match writer.as_mut() {
+                    Some(w) => w,
+                    None => &mut none,
+                };
+                let r = sim::run::run(simulation, sink, |_| {})?;
                 if let Some(d) = &dir {
                     d.finish(writer, &r.summary)?;
                 }

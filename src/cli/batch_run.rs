@@ -72,9 +72,16 @@ pub fn run(b: BatchRun) -> anyhow::Result<Done> {
         }
         Ok(())
     };
-    crate::sim::install_interrupt_handler();
+    super::signals::stop();
     let traces = b.traces.then(|| b.out.join("runs"));
-    let rows = batch::run_jobs(&todo, b.urdf, b.jobs, traces.as_deref(), &done)?;
+    let rows = batch::run_jobs(
+        &todo,
+        b.urdf,
+        b.jobs,
+        traces.as_deref(),
+        super::signals::stop(),
+        &done,
+    )?;
     if let Some(bar) = bar {
         bar.finish_and_clear();
     }
@@ -99,7 +106,7 @@ impl Done {
     /// a run did not pass, ok otherwise.
     pub fn status(&self, out: &Path) -> anyhow::Result<()> {
         if self.present < self.expected {
-            let (name, sig) = crate::sim::stop_signal().unwrap_or(("a signal", 2));
+            let (name, sig) = super::signals::stop().signal().unwrap_or(("a signal", 2));
             return Err(Error::Interrupted(
                 sig,
                 format!(

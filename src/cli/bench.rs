@@ -1,12 +1,12 @@
 //! `erector bench [SCENARIO] [--json]`: medians and spread of the costs that matter, with
 //! warm-up and many repetitions (wall clock; no timed assertions anywhere in the tests).
 use crate::batch;
-use crate::control::Controller;
+use crate::control::HybridController;
 use crate::dynamics::{self, crba::crba, jacobian, rnea::rnea, DynData};
 use crate::error::IoContext;
 use crate::scenario::{self, ContactMode};
+use crate::sim;
 use crate::sim::fixtures::{bench_measurements, bench_states, time_it, Stat, BENCH_Q, BENCH_QD};
-use crate::sim::{self, run::trace_schema};
 use clap::Args;
 use serde::Serialize;
 use std::path::{Path, PathBuf};
@@ -142,7 +142,8 @@ fn kernels(b: &sim::Built, sc: &scenario::Scenario) -> Kernels {
         std::hint::black_box(jacobian::all_terms(&m, &mut d, next(), &qd, seg)[0]);
     });
     std::hint::black_box(rnea(&m, &mut d, next(), &qd, &qd)[0]);
-    let mut ctrl = Controller::new(m.clone(), &sc.controller, b.controller_setup());
+    let mut ctrl =
+        HybridController::new(m.clone(), &sc.controller, crate::control::builtin::setup(b));
     let mut meas = bench_measurements(b, &BENCH_Q, &qd);
     let ctrl_t = time_it(nb, per, || {
         meas.q.copy_from_slice(next());
@@ -192,15 +193,26 @@ fn whole_run(
     for _ in 0..3 {
         let mut s = sc.clone();
         s.contact = mode;
-        let mut bb = sim::build(&s, urdf)?;
+        let bb = sim::build(&s, urdf)?;
+        let simulation = crate::control::simulation(bb);
         let tmp = std::env::temp_dir().join(format!("erector-bench-{}.csv", std::process::id()));
         let mut tw = if traced {
-            Some(crate::trace::TraceWriter::create(&tmp, &trace_schema(&bb))?)
+            Some(crate::trace::TraceWriter::create(
+                &tmp,
+                &simulation.trace_schema(),
+            )?)
         } else {
             None
         };
         let t = Instant::now();
-        let r = sim::run::run(&mut bb, tw.as_mut(), |_| {})?;
+        let mut none = crate::trace::NoTrace;
+        let sink: &mut dyn crate::trace::Sink = match tw.as_mut() {
+            Some(w) => w,
+            None => &mut none,
+        };
+        let mut simulation = simulation;
+        while simulation.advance(sink)? {}
+        let (r, bb) = simulation.finish();
         if let Some(w) = tw {
             w.finish()?;
         }
@@ -249,6 +261,7 @@ pub fn run(a: BenchArgs) -> anyhow::Result<()> {
             &urdf,
             jobs,
             None,
+            &crate::sim::StopFlag::default(),
             &|_| Ok(()),
         )?;
         Ok(a.mc_runs as f64 / t.elapsed().as_secs_f64())

@@ -5,7 +5,7 @@ use crate::error::{Error, IoContext};
 use crate::output::{partial, write_json, RunDir};
 use crate::report::Summary;
 use crate::scenario::{self, ContactMode};
-use crate::sim::{self, run::trace_schema};
+use crate::sim;
 use crate::trace::reader::TraceReader;
 use clap::Args;
 use std::io::{BufWriter, Write};
@@ -50,14 +50,15 @@ fn run_mode(
 ) -> anyhow::Result<Summary> {
     let mut sc = sc.clone();
     sc.contact = mode;
-    let mut b = sim::build(&sc, urdf)?;
+    let b = sim::build(&sc, urdf)?;
     let d = RunDir::create(dir, &scenario::scenario_hash(&sc), force)?;
     d.write_scenario(&sc, urdf)?;
-    let mut w = d.trace_writer(&trace_schema(&b))?;
-    let r = sim::run::run(&mut b, Some(&mut w), |_| {})?;
+    let simulation = crate::control::simulation(b).with_stop(super::signals::stop().clone());
+    let mut w = d.trace_writer(&simulation.trace_schema())?;
+    let r = sim::run::run(simulation, &mut w, |_| {})?;
     d.finish(Some(w), &r.summary)?;
     if !r.summary.complete {
-        let (name, sig) = sim::stop_signal().unwrap_or(("a signal", 2));
+        let (name, sig) = super::signals::stop().signal().unwrap_or(("a signal", 2));
         return Err(Error::Interrupted(
             sig,
             format!(
@@ -120,7 +121,7 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
             std::fs::remove_file(&p).at(&p, "removing the previous comparison")?;
         }
     }
-    sim::install_interrupt_handler();
+    super::signals::stop();
     let se = run_mode(
         &sc,
         &urdf,

@@ -10,6 +10,7 @@ pub mod montecarlo;
 pub mod replay;
 pub mod ring;
 pub mod run;
+pub mod signals;
 pub mod sweep;
 
 use crate::scenario::ContactMode;

@@ -60,7 +60,7 @@ fn load(a: &RingArgs) -> anyhow::Result<(Scenario, PathBuf)> {
 
 pub fn run(a: RingArgs) -> anyhow::Result<()> {
     let (sc, urdf) = load(&a)?;
-    sim::install_interrupt_handler();
+    super::signals::stop();
     let out = a
         .out
         .clone()
@@ -100,7 +100,7 @@ pub fn run(a: RingArgs) -> anyhow::Result<()> {
 
 fn single(a: &RingArgs, sc: &Scenario, urdf: &Path, out: &Path) -> anyhow::Result<()> {
     let quiet = a.quiet;
-    let o = ring::build_ring(sc, urdf, Some(out), |i, n| {
+    let o = ring::build_ring(sc, urdf, Some(out), super::signals::stop(), |i, n| {
         if !quiet && i < n {
             eprintln!("segment {}/{n}", i + 1);
         }
@@ -118,9 +118,9 @@ fn single(a: &RingArgs, sc: &Scenario, urdf: &Path, out: &Path) -> anyhow::Resul
 }
 
 fn verdict(s: &RingSummary) -> anyhow::Result<()> {
-    if sim::interrupted() {
+    if super::signals::stop().raised() {
         return Err(Error::Interrupted(
-            sim::stop_signal().map_or(2, |s| s.1),
+            super::signals::stop().signal().map_or(2, |s| s.1),
             "the ring build was interrupted".into(),
         )
         .into());
@@ -186,7 +186,7 @@ fn montecarlo(
             .map(|i| {
                 let mut s = sc.clone();
                 s.seed = crate::batch::run_seed(sc.seed, i);
-                let o = ring::build_ring(&s, urdf, None, |_, _| {})?;
+                let o = ring::build_ring(&s, urdf, None, super::signals::stop(), |_, _| {})?;
                 Ok(summarize(&s, &o))
             })
             .collect()
@@ -267,9 +267,9 @@ fn montecarlo(
             out.display()
         );
     }
-    if sim::interrupted() {
+    if super::signals::stop().raised() {
         return Err(Error::Interrupted(
-            sim::stop_signal().map_or(2, |s| s.1),
+            super::signals::stop().signal().map_or(2, |s| s.1),
             "interrupted".into(),
         )
         .into());

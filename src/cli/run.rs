@@ -4,7 +4,7 @@ use crate::error::Error;
 use crate::output::RunDir;
 use crate::report::criteria;
 use crate::scenario;
-use crate::sim::{self, run::trace_schema};
+use crate::sim;
 use clap::Args;
 use std::path::{Path, PathBuf};
 
@@ -43,9 +43,9 @@ pub struct RunArgs {
 
 pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let sc = scenario::load(&a.scenario, &a.sets, a.seed, a.contact.map(Into::into))?;
-    sim::install_interrupt_handler();
+    super::signals::stop();
     let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
-    let mut built = sim::build(&sc, &urdf)?;
+    let built = sim::build(&sc, &urdf)?;
     let out = a
         .out
         .clone()
@@ -55,14 +55,15 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     }
     let dir = RunDir::create(&out, &scenario::scenario_hash(&sc), a.force)?;
     dir.write_scenario(&sc, &urdf)?;
-    let mut trace = dir.trace_writer(&trace_schema(&built))?;
+    let simulation = crate::control::simulation(built).with_stop(super::signals::stop().clone());
+    let mut trace = dir.trace_writer(&simulation.trace_schema())?;
     let bar = super::progress_bar(
         a.quiet,
         1000,
         "{msg} {bar} {percent:>3}% {elapsed} elapsed, ETA {eta}",
         sc.name.clone(),
     );
-    let result = sim::run::run(&mut built, Some(&mut trace), |f| {
+    let result = sim::run::run(simulation, &mut trace, |f| {
         if let Some(b) = &bar {
             b.set_position((f * 1000.0) as u64);
         }
@@ -92,7 +93,7 @@ pub fn verdict(s: &crate::report::Summary) -> anyhow::Result<()> {
     let why = s.stop_reason.clone().unwrap_or_default();
     if !s.complete {
         return Err(Error::Interrupted(
-            crate::sim::stop_signal().map_or(2, |s| s.1),
+            super::signals::stop().signal().map_or(2, |s| s.1),
             format!(
                 "{why}: what ran is kept (trace.csv.unfinished, summary.json with complete: false)"
             ),

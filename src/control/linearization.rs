@@ -38,7 +38,7 @@ pub fn joint_efforts(
     std::array::from_fn(|k| tau6[k] + bias[k] + fric[k])
 }
 
-impl super::Controller {
+impl super::HybridController {
     /// Stage 7: eq. (13) and eq. (9); writes the efforts. Returns (damped, saturated).
     pub(super) fn linearize(&mut self, x: &Terms, w: &Sensed, a_W: &Vector6<Real>) -> (bool, bool) {
         let c = &self.cfg;

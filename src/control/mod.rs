@@ -26,6 +26,7 @@
 //! C.y, so `f_d = 500 N` means "the sensor reads +500 N along C.y". The force law's position
 //! is the segment's displacement relative to the tips since the force axis engaged (bumpless
 //! transfer; the tips move with C).
+pub mod builtin;
 mod io;
 pub mod laws;
 pub mod linearization;
@@ -40,6 +41,7 @@ use terms::Terms;
 pub mod trajectory;
 pub mod travel;
 
+pub use builtin::{builtin, simulation};
 pub use io::{ControlStatus, ControllerSetup, CylinderGeometry};
 pub use payload::PayloadSetup;
 pub use selection::selection;
@@ -67,7 +69,7 @@ struct Sensed {
     held: bool,
 }
 
-pub struct Controller {
+pub struct HybridController {
     model: RobotModel,
     data: DynData,
     cfg: scenario::Controller,
@@ -108,9 +110,11 @@ pub struct Controller {
     updates: u64,
     cond: Real,
     pub status: ControlStatus,
+    /// The last update's estimate, as the loop reads it ([`crate::sim::Estimate`]).
+    estimate: crate::sim::Estimate,
 }
 
-impl Controller {
+impl HybridController {
     pub fn new(model: RobotModel, cfg: &scenario::Controller, setup: ControllerSetup) -> Self {
         let n = model.nq();
         let free: Vec<usize> = (0..n).filter(|k| !setup.locked.contains(k)).collect();
@@ -129,7 +133,7 @@ impl Controller {
             scenario::ControlPoint::LeadingFace => setup.sector.face_centre(setup.sector.w / 2.0),
         };
         let l = &cfg.laws;
-        Controller {
+        HybridController {
             data,
             cfg: cfg.clone(),
             laws: [l.x, l.y, l.z, l.rx, l.ry, l.rz],
@@ -169,6 +173,16 @@ impl Controller {
             updates: 0,
             cond: 1.0,
             status: ControlStatus::default(),
+            estimate: crate::sim::Estimate {
+                p_WT: V3::zeros(),
+                R_WT: Matrix3::identity(),
+                R_WC: Matrix3::identity(),
+                p_WF: V3::zeros(),
+                wrench_C: [0.0; 6],
+                raw_S: [0.0; 6],
+                comp_S: [0.0; 6],
+                est_C: [0.0; 6],
+            },
             setup,
             model,
         }
@@ -225,6 +239,17 @@ impl Controller {
             tips_acting: self.acting_W.len(),
             est_C: self.estimate_C(&R_WC),
             est_outside: self.sensorless.last.outside,
+        };
+        let st = &self.status;
+        self.estimate = crate::sim::Estimate {
+            p_WT: st.p_WT,
+            R_WT: st.R_WT,
+            R_WC: st.R_WC,
+            p_WF: st.p_WF,
+            wrench_C: st.wrench_C,
+            raw_S: st.raw_S,
+            comp_S: st.comp_S,
+            est_C: st.est_C,
         };
         &self.status
     }

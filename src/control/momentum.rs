@@ -158,7 +158,7 @@ impl Sensorless {
     }
 }
 
-impl super::Controller {
+impl super::HybridController {
     /// Stage 2c: the momentum observer's estimate of the wrench on the segment, `[f; τ about
     /// F]` in W, from the measured efforts and the encoders on the controller's model.
     pub(super) fn observe(&mut self, m: &crate::sensor::Measurements, x: &super::Terms) {

@@ -1,6 +1,6 @@
 //! Stages 1, 2a and 2b of the controller: the model's terms at the control point, the
 //! constraint frame from the tips that act, the sensed wrench.
-use super::{payload, Controller, Sensed};
+use super::{payload, HybridController, Sensed};
 use crate::dynamics::{jacobian, kinematics};
 use crate::scene::acting_constraint_frame;
 use crate::sensor::Measurements;
@@ -28,7 +28,7 @@ pub(super) struct Terms {
     pub(super) twist: Vector6<Real>,
 }
 
-impl Controller {
+impl HybridController {
     /// Stage 1: the model's terms in one pass (RNEA with q̈ = 0, CRBA, J, J̇q̇), eq. (9),
     /// (11), (12), restricted to the free joints.
     pub(super) fn model_terms(&mut self, q: &[Real], qd: &[Real]) -> Terms {

@@ -156,7 +156,7 @@ pub(super) fn rot6(r: &Matrix3<Real>, v: &Vector6<Real>) -> Vector6<Real> {
     Vector6::new(l.x, l.y, l.z, a.x, a.y, a.z)
 }
 
-impl super::Controller {
+impl super::HybridController {
     /// The travel's phase at this update: in the task phase it sets the desired pose and
     /// the feed-forward (restarting the observer and taking the posture at its first
     /// update). Returns whether the joint law gives the efforts.

@@ -15,7 +15,7 @@ pub use super::record::SegmentRecord;
 use crate::model::Iso;
 use crate::scenario::{Placed, RingBuild, RingFrame, Scenario};
 use crate::scene::{sector_pose, to_pose6, Sector, Tapered};
-use crate::sim::{self, run::Runner};
+use crate::sim;
 use crate::Real;
 use nalgebra::Translation3;
 use std::path::{Path, PathBuf};
@@ -111,8 +111,13 @@ pub(super) struct Phase {
 }
 
 /// Runs one phase (its trace and summary into `dir` when given).
-pub(super) fn run_phase(sc: &Scenario, urdf: &Path, dir: Option<&Path>) -> anyhow::Result<Phase> {
-    let mut b = sim::build(sc, urdf)?;
+pub(super) fn run_phase(
+    sc: &Scenario,
+    urdf: &Path,
+    dir: Option<&Path>,
+    stop: &sim::StopFlag,
+) -> anyhow::Result<Phase> {
+    let b = sim::build(sc, urdf)?;
     let run_dir = match dir {
         Some(d) => {
             let rd = crate::output::RunDir::create(d, &crate::scenario::scenario_hash(sc), true)?;
@@ -121,14 +126,22 @@ pub(super) fn run_phase(sc: &Scenario, urdf: &Path, dir: Option<&Path>) -> anyho
         }
         None => None,
     };
+    let limits: Vec<Real> = b.nominal.joints.iter().map(|j| j.effort).collect();
+    let mut r = crate::control::simulation(b).with_stop(stop.clone());
     let mut trace = match &run_dir {
-        Some(rd) => Some(rd.trace_writer(&sim::run::trace_schema(&b))?),
+        Some(rd) => Some(rd.trace_writer(&r.trace_schema())?),
         None => None,
     };
-    let limits: Vec<Real> = b.nominal.joints.iter().map(|j| j.effort).collect();
-    let mut r = Runner::new(&mut b);
     let (mut peak, mut ratio) = (0.0 as Real, 0.0 as Real);
-    while r.advance(trace.as_mut(), &mut |_| {})? {
+    let mut none = crate::trace::NoTrace;
+    loop {
+        let sink: &mut dyn crate::trace::Sink = match trace.as_mut() {
+            Some(w) => w,
+            None => &mut none,
+        };
+        if !r.advance(sink)? {
+            break;
+        }
         if let Some(n) = r.plant().truth().neighbours() {
             peak = peak.max(n.force_W.norm());
         }
@@ -138,7 +151,7 @@ pub(super) fn run_phase(sc: &Scenario, urdf: &Path, dir: Option<&Path>) -> anyho
     }
     let q_end = r.plant().truth().q();
     let X_WT_end = r.plant().truth().segment_pose();
-    let summary = r.finish().summary;
+    let summary = r.finish().0.summary;
     if let Some(rd) = &run_dir {
         rd.finish(trace, &summary)?;
     }
@@ -156,6 +169,7 @@ pub fn build_ring(
     base: &Scenario,
     urdf: &Path,
     out: Option<&Path>,
+    stop: &sim::StopFlag,
     mut progress: impl FnMut(usize, usize),
 ) -> anyhow::Result<RingOutcome> {
     let rb = base.ring_build.clone().unwrap_or_default();
@@ -209,7 +223,7 @@ pub fn build_ring(
         seg.robot.place_at_slot = false;
         seg.cylinders.stroke_m = base.cylinders.start_gap_m + p.back + 0.1;
         let tr = travel_scenario(&seg, &q_pick, &q_approach, &p, &kin.model);
-        let t_run = run_phase(&tr, urdf, phase_dir(out, i, k, "travel").as_deref())?;
+        let t_run = run_phase(&tr, urdf, phase_dir(out, i, k, "travel").as_deref(), stop)?;
         // the return trip before this pick-up: the joint move back, not simulated
         let return_s = q_prev_slot
             .as_ref()
@@ -231,7 +245,7 @@ pub fn build_ring(
             break;
         }
         let pl = placement_scenario(&seg, &t_run.q_end, side, &rb, p.back);
-        let p_run = run_phase(&pl, urdf, phase_dir(out, i, k, "place").as_deref())?;
+        let p_run = run_phase(&pl, urdf, phase_dir(out, i, k, "place").as_deref(), stop)?;
         rec.placed(&p_run, &p, rb.bolting_s, clock);
         let ps = &p_run.summary;
         let ok = ps.stable && ps.complete && ps.t_ring_contact_s.is_some();

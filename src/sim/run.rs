@@ -1,11 +1,13 @@
 //! The loop. Every controller sample: sense (encoders, F/T, strokes), control, record
 //! (metrics and the trace row); every plant step: check health, apply the command and step
 //! the plant (MuJoCo's `mj_step` idea: stages in a visible order, each a call).
+use super::controller::Controller;
 use super::stages::{samples_every, Loop};
-use super::Built;
+use super::{Built, StopFlag};
 use crate::report::{RunInfo, Summary};
 use crate::scenario::scenario_hash;
-use crate::trace::{JointUnit, Schema, TraceWriter};
+use crate::sensor::Measurements;
+use crate::trace::{JointUnit, Schema, Sink};
 use crate::Real;
 
 /// Result of a run: its summary (also for divergence: `stable: false`).
@@ -13,51 +15,74 @@ pub struct RunResult {
     pub summary: Summary,
 }
 
-/// The trace schema of a built run: its joints' units and its acting cylinders.
-pub fn trace_schema(b: &Built) -> Schema {
-    let units = b
-        .nominal
-        .joints
-        .iter()
-        .map(|j| match j.kind {
-            crate::model::JointKind::Prismatic => JointUnit::M,
-            _ => JointUnit::Rad,
-        })
-        .collect();
-    Schema::new(units, b.plant.truth().n_tips())
-}
-
-/// A run in progress: [`run`] is `Runner::new`, [`Runner::advance`] until it says stop,
-/// [`Runner::finish`]. Public so that tests can watch the loop step by step.
-pub struct Runner<'a> {
-    lp: Loop<'a>,
+/// A run that owns its plant and its controller (issue 29: no borrowed lifetime, so that a
+/// Python object or an FMU instance can hold one). [`Simulation::advance`] steps the plant
+/// once; at every controller sample it senses, asks the controller (if any) for efforts,
+/// and records. Without a controller the efforts are those of [`Simulation::set_efforts`]
+/// (zero until set), held from sample to sample.
+pub struct Simulation {
+    lp: Loop,
     every: usize,
     dt: Real,
     t_end: Real,
     n_steps: usize,
     step: usize,
     steps: usize,
+    /// Whether this sample's measurements are taken (they are, eagerly, after each step).
+    sensed: Option<crate::model::Iso>,
     stop: Option<String>,
     interrupted: bool,
+    /// Whether `advance` has said stop (the end time's sample recorded, or a stop).
+    ended: bool,
+    flag: StopFlag,
     wall: std::time::Instant,
 }
 
-impl<'a> Runner<'a> {
-    pub fn new(b: &'a mut Built) -> Runner<'a> {
-        let every = samples_every(b);
+impl Simulation {
+    /// The run of `b` driven by `controller` (None: efforts from outside, zero by default).
+    pub fn new(b: Built, controller: Option<Box<dyn Controller>>) -> Simulation {
+        let every = samples_every(&b);
         let (dt, t_end) = (b.scenario.sim.dt_s, b.scenario.sim.t_end_s);
-        Runner {
+        Simulation {
             every,
             dt,
             t_end,
             n_steps: (t_end / dt).round() as usize,
             step: 0,
             steps: 0,
+            sensed: None,
             stop: None,
             interrupted: false,
+            ended: false,
+            flag: StopFlag::default(),
             wall: std::time::Instant::now(),
-            lp: Loop::new(b),
+            lp: Loop::new(b, controller),
         }
+    }
+
+    /// Stops at the next controller sample once `flag` is raised (a signal handler's, a
+    /// batch's), reporting the run incomplete.
+    pub fn with_stop(mut self, flag: StopFlag) -> Simulation {
+        self.flag = flag;
+        self
+    }
+
+    /// The trace schema of this run: its joints' units, its acting cylinders and the
+    /// controller's telemetry columns.
+    pub fn trace_schema(&self) -> Schema {
+        let b = &self.lp.b;
+        let units = (b.nominal.joints.iter())
+            .map(|j| match j.kind {
+                crate::model::JointKind::Prismatic => JointUnit::M,
+                _ => JointUnit::Rad,
+            })
+            .collect();
+        let controller = self
+            .lp
+            .ctrl
+            .as_ref()
+            .map_or(Vec::new(), |c| c.telemetry_names());
+        Schema::new(units, b.plant.truth().n_tips(), controller)
     }
 
     /// Time of the next step (s).
@@ -65,27 +90,40 @@ impl<'a> Runner<'a> {
         self.step as Real * self.dt
     }
 
+    /// The controller's period (s).
+    pub fn period(&self) -> Real {
+        self.dt * self.every as Real
+    }
+
+    /// Whether the run has ended (its end time, a divergence or a stop).
+    pub fn done(&self) -> bool {
+        self.ended
+    }
+
     /// One loop iteration at the current time: the controller sample (if due), then the
     /// health checks and one plant step. Returns whether the run goes on.
-    pub fn advance(
-        &mut self,
-        trace: Option<&mut TraceWriter>,
-        progress: &mut impl FnMut(Real),
-    ) -> crate::error::Result<bool> {
+    pub fn advance(&mut self, trace: &mut dyn Sink) -> crate::error::Result<bool> {
+        if self.ended {
+            return Ok(false);
+        }
+        let on = self.iterate(trace)?;
+        self.ended = !on;
+        Ok(on)
+    }
+
+    fn iterate(&mut self, trace: &mut dyn Sink) -> crate::error::Result<bool> {
         let (step, t) = (self.step, self.t());
         let sample = step % self.every == 0;
         if sample {
-            let x_ws = self.lp.sense(t);
-            let st = self.lp.control();
-            self.lp.record(t, &x_ws, &st, trace)?;
-            if step % (self.every * 100) == 0 {
-                progress(t / self.t_end);
-            }
+            let x_ws = self.sense();
+            self.lp.control();
+            self.lp.record(t, &x_ws, trace)?;
+            self.sensed = None;
         }
         if step == self.n_steps {
             return Ok(false);
         }
-        if sample && super::interrupted() {
+        if sample && self.flag.raised() {
             self.interrupted = true;
             return Ok(false);
         }
@@ -99,14 +137,81 @@ impl<'a> Runner<'a> {
         Ok(true)
     }
 
-    /// The measurements the controller was handed at the last sample.
-    pub fn measurements(&self) -> &crate::sensor::Measurements {
+    /// Advances to the next controller sample (one controller period of the plant), with
+    /// the efforts `tau` for this sample when given. Returns whether the run goes on.
+    pub fn advance_period(
+        &mut self,
+        tau: Option<&[Real]>,
+        trace: &mut dyn Sink,
+    ) -> crate::error::Result<bool> {
+        let held = self.lp.external.take();
+        if let Some(tau) = tau {
+            self.set_efforts(tau);
+        }
+        let on = loop {
+            if !self.advance(trace)? {
+                break false;
+            }
+            if self.step % self.every == 0 {
+                break true;
+            }
+        };
+        if tau.is_some() {
+            self.lp.external = held;
+        }
+        Ok(on)
+    }
+
+    /// Senses at the current sample if not yet done (the readings of a sample are taken
+    /// once: the sensors' noise streams advance once a sample).
+    fn sense(&mut self) -> crate::model::Iso {
+        match self.sensed {
+            Some(x) => x,
+            None => {
+                let x = self.lp.sense(self.t());
+                self.sensed = Some(x);
+                x
+            }
+        }
+    }
+
+    /// What the sensors deliver at the current controller sample (taken now if the current
+    /// step is a sample and they were not yet; else those of the last sample).
+    pub fn measurements(&mut self) -> &Measurements {
+        if self.step % self.every == 0 && !self.done() {
+            self.sense();
+        }
         &self.lp.meas
+    }
+
+    /// Sets the efforts of every joint (model order) for the coming samples, in place of the
+    /// controller's, until [`Simulation::clear_efforts`].
+    pub fn set_efforts(&mut self, tau: &[Real]) {
+        match &mut self.lp.external {
+            Some(e) => e.copy_from_slice(tau),
+            None => self.lp.external = Some(tau.to_vec()),
+        }
+    }
+
+    /// Gives the efforts back to the controller.
+    pub fn clear_efforts(&mut self) {
+        self.lp.external = None;
+    }
+
+    /// Replaces the controller from the next sample on (a phase of a procedure), keeping
+    /// the plant's state. The trace's controller group is the first controller's.
+    pub fn set_controller(&mut self, controller: Option<Box<dyn Controller>>) {
+        self.lp.ctrl = controller;
     }
 
     /// The joint efforts commanded at the last sample (every joint).
     pub fn efforts(&self) -> &[Real] {
         &self.lp.tau
+    }
+
+    /// The built run: scenario, models, plant.
+    pub fn built(&self) -> &Built {
+        &self.lp.b
     }
 
     /// The plant, read-only, between steps.
@@ -119,12 +224,12 @@ impl<'a> Runner<'a> {
         &mut self.lp.b.plant
     }
 
-    /// The summary of what ran.
-    pub fn finish(self) -> RunResult {
+    /// The summary of what ran so far (the final one once [`Simulation::done`]).
+    pub fn summary(&self) -> Summary {
         let stable = self.stop.is_none();
-        let mut stop = self.stop;
+        let mut stop = self.stop.clone();
         if self.interrupted {
-            let (name, _) = super::stop_signal().unwrap_or(("SIGINT", 2));
+            let name = self.flag.signal().map_or("SIGINT", |s| s.0);
             stop = Some(format!(
                 "interrupted ({name}) at t = {:.3} s",
                 self.steps as Real * self.dt
@@ -144,20 +249,31 @@ impl<'a> Runner<'a> {
             complete: !self.interrupted,
             f_d_n: sc.controller.f_d_n,
         };
-        RunResult {
-            summary: Summary::build(info, &self.lp.metrics, &self.lp.final_state()),
-        }
+        Summary::build(info, &self.lp.metrics, &self.lp.final_state())
+    }
+
+    /// The summary of what ran, and the built run back.
+    pub fn finish(self) -> (RunResult, Built) {
+        let summary = self.summary();
+        (RunResult { summary }, self.lp.b)
     }
 }
 
-/// Runs the scenario to its end (or until it diverges), streaming the trace.
+/// Runs `sim` to its end (`trace`: [`crate::trace::NoTrace`] for none) (or until it diverges or is stopped), streaming the trace.
 pub fn run(
-    b: &mut Built,
-    mut trace: Option<&mut TraceWriter>,
+    mut sim: Simulation,
+    trace: &mut dyn Sink,
     mut progress: impl FnMut(Real),
 ) -> crate::error::Result<RunResult> {
-    let mut r = Runner::new(b);
-    while r.advance(trace.as_deref_mut(), &mut progress)? {}
+    let every100 = sim.every * 100;
+    loop {
+        if sim.step % every100 == 0 {
+            progress(sim.t() / sim.t_end);
+        }
+        if !sim.advance(trace)? {
+            break;
+        }
+    }
     progress(1.0);
-    Ok(r.finish())
+    Ok(sim.finish().0)
 }

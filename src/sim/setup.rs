@@ -1,7 +1,6 @@
 //! From a scenario to a ready run: the nominal model (truth's description), the controller's
 //! perturbed model (paper §3.7), the plant (rapier multibody and tunnel scene), and what the
 //! controller is told at build time (its frames, the locked joints, the cylinder geometry).
-use crate::control::{ControllerSetup, CylinderGeometry};
 use crate::model::perturb::PerturbFactors;
 use crate::model::{self, ModelError, RobotModel};
 use crate::plant::Plant;
@@ -309,61 +308,5 @@ pub fn resolve_urdf(sc: &Scenario, scenario_file: &Path) -> PathBuf {
         p.into()
     } else {
         scenario_file.parent().unwrap_or(Path::new(".")).join(p)
-    }
-}
-
-impl Built {
-    /// What the controller is told at build time: its frames, the locked joints and where
-    /// the acting cylinders are (their stroke-0 tips, stroking along W.y).
-    pub fn controller_setup(&self) -> ControllerSetup {
-        let layout = self.plant.truth().layout().clone();
-        ControllerSetup {
-            segment_frame: self.segment_frame,
-            sensor_frame: self.sensor_frame,
-            sector: layout.sector,
-            reach: layout.reach,
-            locked: self.locked.clone(),
-            cylinders: CylinderGeometry {
-                p0_W: layout.acting().map(|c| c.p0_W).collect(),
-                axis_W: Vector3::y(),
-            },
-            payload: self.payload_setup(),
-            coulomb_model: self.efforts.coulomb_model.clone(),
-            coulomb_velocity: self.scenario.actuators.coulomb_velocity,
-            travel: self
-                .scenario
-                .travel
-                .enabled()
-                .then(|| crate::control::travel::TravelSetup {
-                    cfg: self.scenario.travel.clone(),
-                    q_start: self.plant.truth().q(),
-                }),
-        }
-    }
-
-    /// The flange sensor's payload as the controller's model has it (the links below the
-    /// sensor link, with the model's own mass, COM, inertia and joint origins); `None` for
-    /// the ideal sensor.
-    fn payload_setup(&self) -> Option<crate::control::PayloadSetup> {
-        let s = &self.scenario.sensor;
-        if s.model != crate::scenario::SensorModel::Flange {
-            return None;
-        }
-        let m = &self.controller_model;
-        let link = m.frames[self.sensor_frame].body_link(m);
-        let payload = m
-            .description
-            .payload(link)
-            .expect("the payload is rigid (checked at build)");
-        Some(crate::control::PayloadSetup {
-            payload,
-            gravity_W: m.gravity,
-            inertia: s.compensate_inertia,
-            identify_mass: s.identify_mass,
-            lowpass_hz: s.lowpass_hz,
-            tare: s
-                .tare
-                .then_some((s.tare_start_s, s.tare_start_s + s.tare_duration_s)),
-        })
     }
 }

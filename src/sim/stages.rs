@@ -1,24 +1,29 @@
 //! The loop's stages on one run's state: sense (encoders, F/T, strokes read the truth),
 //! control (one controller update), record (metrics and the trace row), health (the checks
 //! that stop a diverging run), and the final state the summary judges.
+use super::controller::{Controller, Diagnostics, Estimate};
 use super::Built;
-use crate::control::Controller;
 use crate::model::Iso;
 use crate::report::sensing::SenseSample;
 use crate::report::{FinalState, Metrics, Sample};
 use crate::scenario::fault_bits;
 use crate::scene::acting_constraint_frame;
 use crate::sensor::{Encoders, FtSensor, Measurements, StrokeSensors};
-use crate::trace::{Mode, Record, Sensing, SourceRecord, Status, TraceWriter};
+use crate::trace::{Mode, Record, Sensing, Sink, SourceRecord, Status};
 use crate::Real;
 use nalgebra::{Rotation3, UnitQuaternion, Vector3};
 
 type V3 = Vector3<Real>;
 
 /// The state of one run's loop: sensors, controller, metrics and scratch, made once.
-pub(super) struct Loop<'a> {
-    pub(super) b: &'a mut Built,
-    pub(super) ctrl: Controller,
+pub(super) struct Loop {
+    pub(super) b: Built,
+    /// The controller (None: the efforts set from outside, zero until set).
+    pub(super) ctrl: Option<Box<dyn Controller>>,
+    /// Its telemetry at the last update (the trace's controller group).
+    pub(super) telemetry: Vec<Real>,
+    /// Efforts set from outside for the next sample ([`super::Simulation::set_efforts`]).
+    pub(super) external: Option<Vec<Real>>,
     pub(super) ft: FtSensor,
     pub(super) enc: Encoders,
     pub(super) strokes: StrokeSensors,
@@ -43,12 +48,11 @@ pub(super) struct Loop<'a> {
     pub(super) dt_ctrl: Real,
 }
 
-impl<'a> Loop<'a> {
-    pub(super) fn new(b: &'a mut Built) -> Loop<'a> {
+impl Loop {
+    pub(super) fn new(b: Built, ctrl: Option<Box<dyn Controller>>) -> Loop {
         let sc = &b.scenario;
-        let every = samples_every(b);
-        let setup = b.controller_setup();
-        let ctrl = Controller::new(b.controller_model.clone(), &sc.controller, setup);
+        let every = samples_every(&b);
+        let n_tel = ctrl.as_ref().map_or(0, |c| c.telemetry_names().len());
         let nq = b.nominal.nq();
         let n_tips = b.plant.truth().n_tips();
         let sensor_link = b.nominal.frames[b.sensor_frame].body_link(&b.nominal);
@@ -73,6 +77,8 @@ impl<'a> Loop<'a> {
             free,
             dt_ctrl: sc.sim.dt_s * every as Real,
             ctrl,
+            telemetry: vec![0.0; n_tel],
+            external: None,
             b,
         }
     }
@@ -103,11 +109,24 @@ impl<'a> Loop<'a> {
         x_ws
     }
 
-    /// Control: one controller update; its efforts become the command.
-    pub(super) fn control(&mut self) -> crate::control::ControlStatus {
-        let st = *self.ctrl.update(&self.meas);
-        self.tau.copy_from_slice(self.ctrl.tau());
-        st
+    /// Control: one controller update; its efforts become the command, unless efforts were
+    /// set from outside for this sample (those are held, as a zero-order hold).
+    pub(super) fn control(&mut self) {
+        if let Some(c) = &mut self.ctrl {
+            c.update(&self.meas, &mut self.tau);
+            c.telemetry(&mut self.telemetry);
+        }
+        if let Some(ext) = &self.external {
+            self.tau.copy_from_slice(ext);
+        }
+    }
+
+    /// The controller's estimate and flags of its last update.
+    fn reported(&self) -> (Option<Estimate>, Diagnostics) {
+        match &self.ctrl {
+            Some(c) => (c.estimate().copied(), c.diagnostics()),
+            None => (None, Diagnostics::default()),
+        }
     }
 
     /// Record: the metrics' sample (the reading in the true C frame, from the true tips) and
@@ -116,9 +135,9 @@ impl<'a> Loop<'a> {
         &mut self,
         t: Real,
         x_ws: &Iso,
-        st: &crate::control::ControlStatus,
-        trace: Option<&mut TraceWriter>,
+        trace: &mut dyn Sink,
     ) -> crate::error::Result<()> {
+        let (est, diag) = self.reported();
         let truth = self.b.plant.truth();
         let t_end = self.b.scenario.sim.t_end_s;
         let x_wt = truth.segment_pose();
@@ -133,9 +152,20 @@ impl<'a> Loop<'a> {
             &x_wt.rotation.to_rotation_matrix().into_inner(),
             &mut self.acting_W,
         );
-        // the reading the controller uses (compensated for the flange sensor), in S
+        // the reading the controller uses (compensated for the flange sensor), in S; the
+        // raw reading for a controller that reports no compensation
         let ft = &self.meas.ft;
-        let w = &st.comp_S;
+        let raw = |v: &V3, k: usize| v[k];
+        let w = match &est {
+            Some(e) => e.comp_S,
+            None => std::array::from_fn(|k| {
+                if k < 3 {
+                    raw(&ft.force_S, k)
+                } else {
+                    raw(&ft.torque_S, k - 3)
+                }
+            }),
+        };
         let r_ws = x_ws.rotation.to_rotation_matrix();
         let fc = r_wc.transpose() * (r_ws * V3::new(w[0], w[1], w[2]));
         let tc = r_wc.transpose() * (r_ws * V3::new(w[3], w[4], w[5]));
@@ -151,12 +181,12 @@ impl<'a> Loop<'a> {
             ring_force_n: ring_f,
             sensor_fy: if ft.valid { fc.y } else { Real::NAN },
             sensor_tx: if ft.valid { tc.x } else { 0.0 },
-            s: &st.s,
-            cond: st.cond,
-            damped: st.damped,
-            saturated: st.saturated,
-            ft_held: st.ft_held,
-            ft_fallback: st.ft_fallback,
+            s: &diag.s,
+            cond: diag.cond,
+            damped: diag.damped,
+            saturated: diag.saturated,
+            ft_held: diag.ft_held,
+            ft_fallback: diag.ft_fallback,
             face_angle: fa,
             speed_ratio: self.speed_ratio(),
             face_gap: fg,
@@ -164,14 +194,15 @@ impl<'a> Loop<'a> {
         });
         let in_contact = tip_f > 1.0 || ring_f > 1.0;
         let judging = self.metrics.force_window(t);
-        if !in_contact && !judging && trace.is_none() {
+        if !in_contact && !judging && !trace.wants_rows() {
             // sensing beside truth is for the contact statistics, the force-tracking
             // criteria and the trace
             return Ok(());
         }
-        let q_est =
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(st.R_WT));
-        let sensing = sensing_beside_truth(st, &truth, &x_wt, &q_est);
+        let q_est = est.as_ref().map(|e| {
+            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(e.R_WT))
+        });
+        let sensing = sensing_beside_truth(est.as_ref(), &truth, &x_wt, q_est.as_ref(), &r_wc);
         if judging {
             let f_d = self.b.scenario.controller.f_d_n;
             self.metrics.push_force_tracking(t, sensing.true_C[1], f_d);
@@ -189,26 +220,34 @@ impl<'a> Loop<'a> {
                 t,
             });
         }
-        match trace {
-            Some(w) => self.write_row(w, t, st, &x_wt, &q_est, sensing, (fa, fg), (ring_f, tip_f)),
-            None => Ok(()),
+        if !trace.wants_rows() {
+            return Ok(());
         }
+        let row = Row {
+            est: est.as_ref().zip(q_est.as_ref()),
+            diag: &diag,
+            sensing,
+            faces: (fa, fg),
+            forces: (ring_f, tip_f),
+        };
+        self.write_row(trace, t, &x_wt, row)
     }
 
-    /// The trace row of the sample (`faces`: face angle and gap; `forces`: ring and largest
-    /// tip force).
-    #[allow(clippy::too_many_arguments)]
+    /// The trace row of the sample.
     fn write_row(
         &mut self,
-        w: &mut TraceWriter,
+        w: &mut dyn Sink,
         t: Real,
-        st: &crate::control::ControlStatus,
         x_wt: &Iso,
-        q_est: &UnitQuaternion<Real>,
-        sensing: crate::trace::Sensing,
-        (fa, fg): (Real, Real),
-        (ring_f, tip_f): (Real, Real),
+        row: Row,
     ) -> crate::error::Result<()> {
+        let Row {
+            est,
+            diag,
+            sensing,
+            faces: (fa, fg),
+            forces: (ring_f, tip_f),
+        } = row;
         let truth = self.b.plant.truth();
         for (r, s) in self.sources.iter_mut().zip(truth.sources()) {
             *r = SourceRecord {
@@ -230,29 +269,29 @@ impl<'a> Loop<'a> {
             [p.x, p.y, p.z, rv.x, rv.y, rv.z]
         };
         let status = Status {
-            cond: st.cond,
-            damped: st.damped,
-            saturated: st.saturated,
-            ft_held: st.ft_held,
+            cond: diag.cond,
+            damped: diag.damped,
+            saturated: diag.saturated,
+            ft_held: diag.ft_held,
             face_angle_rad: fa,
             face_gap_m: fg,
-            ft_fallback: st.ft_fallback,
+            ft_fallback: diag.ft_fallback,
             faults: self.fault_bits(t),
         };
-        w.write(&Record {
+        let none = [Real::NAN; 6];
+        w.row(&Record {
             t,
             mode: Mode::of(ring_f, tip_f),
             q: &self.q,
             qd: &self.qd,
             tau: &self.tau,
             seg: pose6(&x_wt.translation.vector, &x_wt.rotation),
-            est: pose6(&st.p_WT, q_est),
-            sensor_C: st.wrench_C,
+            est: est.map_or(none, |(e, q)| pose6(&e.p_WT, q)),
+            sensor_C: est.map_or(none, |(e, _)| e.wrench_C),
             sensing,
             sources: &self.sources,
             cylinders: &self.cylinders,
-            s: st.s,
-            a_C: st.a_C,
+            controller: &self.telemetry,
             status,
         })
     }
@@ -348,18 +387,23 @@ impl<'a> Loop<'a> {
     pub(super) fn final_state(&self) -> FinalState {
         let truth = self.b.plant.truth();
         let (fa, fg) = truth.face_metrics();
-        let est = Iso::from_parts(
-            nalgebra::Translation3::from(self.ctrl.status.p_WT),
-            UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(
-                self.ctrl.status.R_WT,
-            )),
-        );
-        let (t, e) = (truth.in_plane(&truth.segment_pose()), truth.in_plane(&est));
+        let t = truth.in_plane(&truth.segment_pose());
+        let inplane_estimate = match self.reported().0 {
+            Some(e) => {
+                let est = Iso::from_parts(
+                    nalgebra::Translation3::from(e.p_WT),
+                    UnitQuaternion::from_rotation_matrix(&Rotation3::from_matrix_unchecked(e.R_WT)),
+                );
+                let e = truth.in_plane(&est);
+                (e.radial_m, e.tangential_m)
+            }
+            None => (Real::NAN, Real::NAN),
+        };
         FinalState {
             face_angle_rad: fa,
             face_gap_m: fg,
             inplane: (t.radial_m, t.tangential_m),
-            inplane_estimate: (e.radial_m, e.tangential_m),
+            inplane_estimate,
         }
     }
 }
@@ -370,15 +414,41 @@ pub(super) fn samples_every(b: &Built) -> usize {
     (1.0 / (s.controller.rate_hz * s.sim.dt_s)).round().max(1.0) as usize
 }
 
+/// What a trace row takes besides the loop's own state.
+struct Row<'a> {
+    est: Option<(&'a Estimate, &'a UnitQuaternion<Real>)>,
+    diag: &'a Diagnostics,
+    sensing: Sensing,
+    /// Face angle and gap; ring and largest tip force.
+    faces: (Real, Real),
+    forces: (Real, Real),
+}
+
 /// Sensing beside truth (issue 15): the true contact wrench the way the controller uses its
 /// reading (in its C, about its control point), the reading's error, and the estimated
-/// segment pose's error along C.
+/// segment pose's error along C. A controller without an estimate: the true wrench in the
+/// true C (`r_wc`) about T, the errors NaN.
 pub(super) fn sensing_beside_truth(
-    st: &crate::control::ControlStatus,
+    est: Option<&Estimate>,
     truth: &crate::plant::Truth,
     x_wt: &Iso,
-    q_est: &UnitQuaternion<Real>,
+    q_est: Option<&UnitQuaternion<Real>>,
+    r_wc: &nalgebra::Matrix3<Real>,
 ) -> Sensing {
+    let (Some(st), Some(q_est)) = (est, q_est) else {
+        let rc = r_wc.transpose();
+        let (f, t) = truth.wrench_about(&x_wt.translation.vector);
+        let (f, t) = (rc * f, rc * t);
+        let none = [Real::NAN; 6];
+        return Sensing {
+            raw_S: none,
+            true_C: [f.x, f.y, f.z, t.x, t.y, t.z],
+            sense_err_C: none,
+            pose_err_C: none,
+            est_C: none,
+            est_err_C: none,
+        };
+    };
     let rc = st.R_WC.transpose();
     let (f, t) = truth.wrench_about(&st.p_WF);
     let (f, t) = (rc * f, rc * t);

@@ -9,6 +9,35 @@ pub use reader::Trace;
 pub use schema::{Columns, JointUnit, Mode, Record, Schema, Sensing, SourceRecord, Status};
 pub use writer::TraceWriter;
 
+/// Where a run's rows go (issue 29: the loop writes to a sink, not to a file): the CSV
+/// writer, an in-memory table, or nothing.
+pub trait Sink {
+    /// Whether rows are wanted at all (the loop skips the row's sensing when not).
+    fn wants_rows(&self) -> bool {
+        true
+    }
+    /// Takes one row.
+    fn row(&mut self, r: &Record) -> Result<()>;
+}
+
+impl Sink for TraceWriter {
+    fn row(&mut self, r: &Record) -> Result<()> {
+        self.write(r)
+    }
+}
+
+/// No trace.
+pub struct NoTrace;
+
+impl Sink for NoTrace {
+    fn wants_rows(&self) -> bool {
+        false
+    }
+    fn row(&mut self, _r: &Record) -> Result<()> {
+        Ok(())
+    }
+}
+
 use crate::error::{IoContext, Result};
 use std::path::Path;
 

@@ -11,8 +11,7 @@
 //! | sensorless (issue 16) | `est_C_*` (the momentum observer's estimate of the contact wrench, in C about the control point), `est_err_C_*` (`est_C − true_C`) |
 //! | contact sources | `{ring,tip0,..}_{fx,fy,fz}_n`, `_{px,py,pz}_m`, `_pen_m` (force on the segment, W) |
 //! | cylinders | `cyl{k}_stroke_m`, `cyl{k}_force_n`, `cyl{k}_stroke_sensed_m` per acting cylinder (true stroke, force, the stroke sensor's reading) |
-//! | selection | `S_{x,y,z,rx,ry,rz}` |
-//! | resolved acceleration | `a_C_{x,y,z}_m_s2`, `a_C_{rx,ry,rz}_rad_s2` (the laws' output in C) |
+//! | controller | the controller's own telemetry, as it declares it ([`crate::sim::Controller`]); the hybrid controller's: `S_{x,y,z,rx,ry,rz}` (selection), `a_C_{x,y,z}_m_s2`, `a_C_{rx,ry,rz}_rad_s2` (the laws' output in C) |
 //! | status | `cond`, `damped`, `saturated`, `ft_held`, `face_angle_rad`, `face_gap_m`, `ft_fallback`, `faults` |
 use crate::Real;
 
@@ -89,11 +88,21 @@ pub const STATUS: [&str; 8] = [
     "faults",
 ];
 
-/// The layout of one trace: the joints (their units) and the acting cylinders.
+/// The layout of one trace: the joints (their units), the acting cylinders and the
+/// controller's telemetry columns.
 #[derive(Debug, Clone, PartialEq, Eq)]
 pub struct Schema {
     pub joints: Vec<JointUnit>,
     pub tips: usize,
+    pub controller: Vec<String>,
+}
+
+/// The hybrid controller's telemetry columns: the selection diagonal, then the resolved
+/// acceleration in C.
+pub fn hybrid_columns() -> Vec<String> {
+    (AXES.iter().map(|a| format!("S_{a}")))
+        .chain(ACCEL.iter().map(|a| format!("a_C_{a}")))
+        .collect()
 }
 
 /// Column indices of every group (the writer's order; the reader's lookup).
@@ -117,13 +126,18 @@ pub struct Columns {
     pub sources: Vec<[usize; 7]>,
     /// Per acting cylinder `[stroke, force, sensed stroke]`.
     pub cylinders: Vec<[usize; 3]>,
-    pub s: [usize; 6],
-    pub a_C: [usize; 6],
+    /// The controller's telemetry, in its declared order.
+    pub controller: Vec<usize>,
     /// In [`STATUS`] order.
     pub status: [usize; 8],
 }
 
 impl Columns {
+    /// The controller's telemetry column of `name`'s position in `schema.controller`.
+    pub fn controller_column(&self, schema: &Schema, name: &str) -> Option<usize> {
+        let k = schema.controller.iter().position(|c| c == name)?;
+        Some(self.controller[k])
+    }
     pub fn face_angle(&self) -> usize {
         self.status[4]
     }
@@ -133,8 +147,12 @@ impl Columns {
 }
 
 impl Schema {
-    pub fn new(joints: Vec<JointUnit>, tips: usize) -> Schema {
-        Schema { joints, tips }
+    pub fn new(joints: Vec<JointUnit>, tips: usize, controller: Vec<String>) -> Schema {
+        Schema {
+            joints,
+            tips,
+            controller,
+        }
     }
 
     /// Names of the contact sources: `ring`, `tip0`, ...
@@ -183,8 +201,7 @@ impl Schema {
                 ]
             })
             .collect();
-        let s = AXES.map(|a| push(format!("S_{a}")));
-        let a_C = ACCEL.map(|a| push(format!("a_C_{a}")));
+        let controller = (self.controller.iter()).map(|c| push(c.clone())).collect();
         let status = STATUS.map(|a| push(a.to_string()));
         let cols = Columns {
             t,
@@ -203,8 +220,7 @@ impl Schema {
             est_err_C,
             sources,
             cylinders,
-            s,
-            a_C,
+            controller,
             status,
         };
         (h, cols)
@@ -267,13 +283,27 @@ impl Schema {
         let tips = (0..)
             .take_while(|k| header.contains(&format!("tip{k}_fx_n")))
             .count();
-        Schema::new(joints, tips)
+        // the controller's group: between the last cylinder's (or contact source's) column
+        // and the status group
+        let last = match tips {
+            0 => "ring_pen_m".to_string(),
+            n => format!("cyl{}_stroke_sensed_m", n - 1),
+        };
+        let from = header.iter().position(|h| *h == last).map_or(0, |i| i + 1);
+        let to = header.len().saturating_sub(STATUS.len()).max(from);
+        let controller = header[from.min(header.len())..to].to_vec();
+        Schema::new(joints, tips, controller)
     }
 
     pub fn width(&self) -> usize {
         // poses and wrenches: seg, est, sensor_C, raw_S, true_C, sense_err_C, pose_err_C,
         // est_C, est_err_C
-        2 + 3 * self.joints.len() + 54 + 7 * (1 + self.tips) + 3 * self.tips + 12 + STATUS.len()
+        2 + 3 * self.joints.len()
+            + 54
+            + 7 * (1 + self.tips)
+            + 3 * self.tips
+            + self.controller.len()
+            + STATUS.len()
     }
 }
 
@@ -327,8 +357,8 @@ pub struct Record<'a> {
     pub sources: &'a [SourceRecord],
     /// Per acting cylinder `(stroke_m, force_n, sensed stroke_m)`.
     pub cylinders: &'a [(Real, Real, Real)],
-    pub s: [Real; 6],
-    pub a_C: [Real; 6],
+    /// The controller's telemetry, in the schema's `controller` order.
+    pub controller: &'a [Real],
     pub status: Status,
 }
 
@@ -361,8 +391,7 @@ impl Record<'_> {
         for &(stroke, force, sensed) in self.cylinders {
             out.extend_from_slice(&[stroke, force, sensed]);
         }
-        out.extend_from_slice(&self.s);
-        out.extend_from_slice(&self.a_C);
+        out.extend_from_slice(self.controller);
         let b = |x: bool| x as u8 as Real;
         let st = &self.status;
         out.extend_from_slice(&[

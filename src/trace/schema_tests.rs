@@ -6,7 +6,7 @@ use super::*;
 #[test]
 fn schema_reproduces_the_paper_header_and_indexes_it() {
     use JointUnit::*;
-    let s = Schema::new(vec![Rad, Rad, Rad, M, Rad, Rad, Rad], 2);
+    let s = Schema::new(vec![Rad, Rad, Rad, M, Rad, Rad, Rad], 2, hybrid_columns());
     let (h, c) = s.layout();
     assert_eq!(h.len(), s.width());
     assert_eq!(&h[..4], ["t_s", "mode", "q0_rad", "q1_rad"]);
@@ -42,8 +42,7 @@ fn schema_reproduces_the_paper_header_and_indexes_it() {
         sensing: Sensing::default(),
         sources: &src,
         cylinders: &[(0.0, 0.0, 0.0); 2],
-        s: [0.0; 6],
-        a_C: [0.0; 6],
+        controller: &[0.0; 12],
         status: Status::default(),
     };
     let mut v = Vec::new();

@@ -1,5 +1,6 @@
 //! The chunked writer's rows against the former writer's, byte for byte.
 use super::*;
+use crate::trace::schema::hybrid_columns;
 use crate::trace::{JointUnit, Sensing, SourceRecord, Status};
 
 /// The former writer's row, formatted inline (the bytes the chunked writer must match).
@@ -21,7 +22,7 @@ fn direct(r: &Record) -> String {
 /// the former writer wrote them; no rows still give the header.
 #[test]
 fn chunked_rows_are_the_former_rows_byte_for_byte() {
-    let schema = Schema::new(vec![JointUnit::Rad, JointUnit::M], 1);
+    let schema = Schema::new(vec![JointUnit::Rad, JointUnit::M], 1, hybrid_columns());
     let dir = std::env::temp_dir().join(format!("erector-writer-{}", std::process::id()));
     std::fs::create_dir_all(&dir).unwrap();
     let special = [
@@ -48,6 +49,7 @@ fn chunked_rows_are_the_former_rows_byte_for_byte() {
             point_W: [x(9), 0.0, -0.0],
             penetration_m: x(10),
         }; 2];
+        let ctl: [Real; 12] = std::array::from_fn(|k| if k < 6 { 1.0 } else { x(7) });
         let r = Record {
             t: i as Real * 1e-3,
             mode: [Mode::Free, Mode::Tips, Mode::Ring][i % 3],
@@ -60,8 +62,7 @@ fn chunked_rows_are_the_former_rows_byte_for_byte() {
             sensing: Sensing::default(),
             sources: &src,
             cylinders: &[(x(3), x(4), x(5))],
-            s: [1.0; 6],
-            a_C: [x(7); 6],
+            controller: &ctl,
             status: Status::default(),
         };
         want += &direct(&r);
