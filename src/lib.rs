@@ -4,29 +4,17 @@
 //! Data flow, one direction: URDF + scenario -> [`model`] (what the controller believes) and
 //! [`plant`] (the rapier3d-f64 truth) -> [`sim`] loop (sense, control, record, step) ->
 //! [`trace`] -> [`report`]. The modules are layered ([`LAYERS`]): each uses only modules of
-//! its own layer or below (tested by `tests/layers.rs`).
+//! its own layer or below (tested by `tests/layers.rs`). The layers are crates of the
+//! workspace (`crates/`, [`CRATES`]), so Cargo itself refuses an upward use between crates;
+//! this crate is the CLI and re-exports every module under one name.
 #![allow(non_snake_case)] // frame letters carry meaning: X_WT, p_WT_W, J_WT_W
 
-pub mod batch;
-pub mod cli;
-pub mod control;
-pub mod dynamics;
-pub mod error;
-pub mod figures;
-pub mod model;
-pub mod output;
-pub mod plant;
-pub mod replay;
-pub mod report;
-pub mod ring;
-pub mod scenario;
-pub mod scene;
-pub mod sensor;
-pub mod sim;
-pub mod trace;
+pub use erector_figures::{
+    batch, control, dynamics, error, figures, model, output, plant, replay, report, ring, scenario,
+    scene, sensor, sim, trace, Real,
+};
 
-/// The one scalar type of the project.
-pub type Real = f64;
+pub mod cli;
 
 /// The layers of `src/`, bottom first: a module may use its own layer and those below.
 pub const LAYERS: &[&[&str]] = &[
@@ -39,4 +27,22 @@ pub const LAYERS: &[&[&str]] = &[
     &["control"],
     &["batch", "replay", "figures", "ring"],
     &["cli"],
+];
+
+/// The workspace's crates, bottom first, and the modules each holds.
+pub const CRATES: &[(&str, &[&str])] = &[
+    (
+        "erector-model",
+        &["error", "model", "dynamics", "trace", "report"],
+    ),
+    (
+        "erector-core",
+        &["scenario", "scene", "sensor", "plant", "sim"],
+    ),
+    ("erector-control", &["control"]),
+    ("erector-output", &["output"]),
+    ("erector-batch", &["batch"]),
+    ("erector-ring", &["ring"]),
+    ("erector-figures", &["figures", "replay"]),
+    ("erector", &["cli"]),
 ];

@@ -87,14 +87,31 @@ fn module_of(src: &Path, file: &Path) -> Option<String> {
     (m != "lib" && m != "main").then_some(m)
 }
 
+/// Every source directory of the workspace: the root crate's `src/` and each crate's.
+fn source_dirs() -> Vec<std::path::PathBuf> {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let mut dirs = vec![root.join("src")];
+    for e in std::fs::read_dir(root.join("crates")).unwrap() {
+        let src = e.unwrap().path().join("src");
+        if src.is_dir() {
+            dirs.push(src);
+        }
+    }
+    dirs.sort();
+    dirs
+}
+
 #[test]
 fn no_module_refers_to_a_module_above_it() {
-    let src = Path::new(concat!(env!("CARGO_MANIFEST_DIR"), "/src"));
     let mut all = Vec::new();
-    files(src, &mut all);
+    for src in source_dirs() {
+        let mut fs = Vec::new();
+        files(&src, &mut fs);
+        all.extend(fs.into_iter().map(|f| (src.clone(), f)));
+    }
     let mut edges: BTreeMap<String, BTreeSet<String>> = BTreeMap::new();
     let mut bad = Vec::new();
-    for f in &all {
+    for (src, f) in &all {
         let Some(m) = module_of(src, f) else { continue };
         let lm = layer_of(&m).unwrap_or_else(|| panic!("module {m} is in no layer of LAYERS"));
         let text = std::fs::read_to_string(f).unwrap();
@@ -125,4 +142,38 @@ fn no_module_refers_to_a_module_above_it() {
     assert!(layer_of("cli") > layer_of("trace"));
     assert!(refs("use crate::cli::x; // crate::sim").contains("cli"));
     assert!(!refs("// crate::sim only in a comment").contains("sim"));
+}
+
+/// The crates' manifests: each crate depends only on crates below it in `erector::CRATES`,
+/// and holds exactly the modules listed for it (Cargo refuses cycles, this refuses an
+/// upward edge that would not be one).
+#[test]
+fn every_crate_depends_only_on_crates_below_it() {
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let rank = |name: &str| erector::CRATES.iter().position(|(c, _)| *c == name);
+    for (k, (name, modules)) in erector::CRATES.iter().enumerate() {
+        let dir = match *name {
+            "erector" => root.to_path_buf(),
+            n => root.join("crates").join(n.trim_start_matches("erector-")),
+        };
+        let manifest = std::fs::read_to_string(dir.join("Cargo.toml")).unwrap();
+        let deps: Vec<&str> = (manifest.lines())
+            .filter_map(|l| l.split_whitespace().next())
+            .filter(|w| w.starts_with("erector-"))
+            .collect();
+        for d in deps {
+            let r = rank(d).unwrap_or_else(|| panic!("{name} depends on {d}, not in CRATES"));
+            assert!(r < k, "{name} depends on {d}, which is not below it");
+        }
+        for m in *modules {
+            let src = dir.join("src");
+            assert!(
+                src.join(m).is_dir() || src.join(format!("{m}.rs")).is_file(),
+                "{name} has no module {m}"
+            );
+            assert!(layer_of(m).is_some(), "module {m} of {name} is in no layer");
+        }
+    }
+    // the check can fail: a crate listed below its dependency
+    assert!(rank("erector-core") < rank("erector-control"));
 }

@@ -102,3 +102,23 @@ pub fn set_trace_cell(p: &Path, row: usize, name: &str, value: &str) {
     lines[row] = f.join(",");
     std::fs::write(p, lines.join("\n") + "\n").unwrap();
 }
+
+/// The third-party-style package of tests/urdf/pkg and its erector.
+pub const PKG: &str = concat!(env!("CARGO_MANIFEST_DIR"), "/tests/urdf/pkg");
+pub const MY_ERECTOR: &str = concat!(
+    env!("CARGO_MANIFEST_DIR"),
+    "/tests/urdf/pkg/my_erector/urdf/my_erector.urdf"
+);
+
+/// Load options that find [`PKG`]'s packages.
+pub fn with_pkg() -> erector::model::LoadOptions {
+    erector::model::LoadOptions {
+        package_dirs: vec![PKG.into()],
+        ..Default::default()
+    }
+}
+
+/// A JSON file, parsed.
+pub fn json(p: &Path) -> serde_json::Value {
+    serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
+}

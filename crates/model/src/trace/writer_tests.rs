@@ -1,6 +1,6 @@
 //! The chunked writer's rows against the former writer's, byte for byte.
 use super::*;
-use crate::trace::schema::hybrid_columns;
+use crate::trace::schema::tests::hybrid_columns;
 use crate::trace::{JointUnit, Sensing, SourceRecord, Status};
 
 /// The former writer's row, formatted inline (the bytes the chunked writer must match).

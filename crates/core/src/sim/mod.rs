@@ -1,5 +1,6 @@
 //! The simulation: building a run from a scenario ([`setup`]) and the loop (plant step,
 //! sensor sample, controller update, apply command, trace push).
+mod checks;
 pub mod controller;
 pub mod fixtures;
 mod joints;

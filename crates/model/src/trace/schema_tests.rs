@@ -49,3 +49,11 @@ fn schema_reproduces_the_paper_header_and_indexes_it() {
     r.values_into(&mut v);
     assert_eq!(v.len() + 2, h.len());
 }
+
+/// The hybrid controller's telemetry group (as `erector_control` declares it).
+pub(crate) fn hybrid_columns() -> Vec<String> {
+    use crate::trace::schema::{ACCEL, AXES};
+    (AXES.iter().map(|a| format!("S_{a}")))
+        .chain(ACCEL.iter().map(|a| format!("a_C_{a}")))
+        .collect()
+}

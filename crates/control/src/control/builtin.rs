@@ -14,7 +14,7 @@ impl Controller for HybridController {
 
     /// The selection diagonal `S_*`, then the resolved acceleration `a_C_*` (eq. 14, 21).
     fn telemetry_names(&self) -> Vec<String> {
-        crate::trace::schema::hybrid_columns()
+        hybrid_columns()
     }
 
     fn telemetry(&self, out: &mut [Real]) {
@@ -37,6 +37,15 @@ impl Controller for HybridController {
             ft_fallback: st.ft_fallback,
         }
     }
+}
+
+/// The hybrid controller's telemetry columns: the selection diagonal `S_*`, then the
+/// resolved acceleration in C `a_C_*`.
+pub fn hybrid_columns() -> Vec<String> {
+    use crate::trace::schema::{ACCEL, AXES};
+    (AXES.iter().map(|a| format!("S_{a}")))
+        .chain(ACCEL.iter().map(|a| format!("a_C_{a}")))
+        .collect()
 }
 
 /// The scenario's built-in controller for the run `b`.

@@ -2,6 +2,7 @@
 //! once, in [`schema`] (MuJoCo's `mjxmacro.h` idea): the header, the writer ([`writer`]) and
 //! the reader ([`reader`]) all derive from it, so a column cannot reach one and miss another.
 pub mod reader;
+pub mod record;
 pub mod schema;
 pub mod writer;
 

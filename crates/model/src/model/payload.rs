@@ -43,8 +43,11 @@ mod tests {
     /// the head above it) fails this.
     #[test]
     fn the_erector_flange_carries_the_segment() {
-        let m = RobotModel::from_file(concat!(env!("CARGO_MANIFEST_DIR"), "/models/erector.urdf"))
-            .unwrap();
+        let m = RobotModel::from_file(concat!(
+            env!("CARGO_MANIFEST_DIR"),
+            "/../../models/erector.urdf"
+        ))
+        .unwrap();
         let d = &m.description;
         let s = d.links.iter().position(|l| l.name == "sensor").unwrap();
         let seg = d.links.iter().position(|l| l.name == "segment").unwrap();
