@@ -45,69 +45,12 @@ pub struct Job {
     pub params: Vec<Real>,
 }
 
-/// The metric columns of `runs.csv` (wall time left out: it is not reproducible).
-pub const METRICS: &[&str] = &[
-    "t_cylinder_contact_s",
-    "t_ring_contact_s",
-    "force_y_mean_n",
-    "force_y_std_n",
-    "force_y_final_n",
-    "torque_x_peak_nm",
-    "torque_x_align_mean_nm",
-    "t_aligned_s",
-    "face_angle_final_rad",
-    "face_gap_final_m",
-    "inplane_error_final_m",
-    "inplane_radial_final_m",
-    "inplane_tangential_final_m",
-    "inplane_error_estimate_final_m",
-    "selection_max_jump",
-    "cond_max",
-    "tip_impact_peak_n",
-    "tip_impact_settle_s",
-    "tip_impact_impulse_n_s",
-    "force_y_final_std_n",
-    "ring_force_final_std_n",
-    "face_angle_max_after_flush_rad",
-    "t_ring_lost_s",
-    "speed_ratio_max",
-    "force_y_push_rms_error_n",
-    "force_y_hold_rms_error_n",
-    "steps",
-];
+/// The metric columns of `runs.csv`, derived from [`crate::report::metrics::TABLE`].
+pub const METRICS: &[&str] = crate::report::metrics::COLUMNS;
 
 /// The metric values of a summary, in [`METRICS`] order (NaN for a missing one).
 pub fn metric_values(s: &Summary) -> Vec<Real> {
-    let o = |v: Option<Real>| v.unwrap_or(Real::NAN);
-    vec![
-        o(s.t_cylinder_contact_s),
-        o(s.t_ring_contact_s),
-        o(s.force_y_mean_n),
-        o(s.force_y_std_n),
-        o(s.force_y_final_n),
-        o(s.torque_x_peak_nm),
-        o(s.torque_x_align_mean_nm),
-        o(s.t_aligned_s),
-        s.face_angle_final_rad,
-        s.face_gap_final_m,
-        s.inplane_error_final_m,
-        s.inplane_radial_final_m,
-        s.inplane_tangential_final_m,
-        s.inplane_error_estimate_final_m,
-        s.selection_max_jump,
-        s.cond_max,
-        o(s.tip_impact_peak_n),
-        o(s.tip_impact_settle_s),
-        o(s.tip_impact_impulse_n_s),
-        o(s.force_y_final_std_n),
-        o(s.ring_force_final_std_n),
-        o(s.face_angle_max_after_flush_rad),
-        o(s.t_ring_lost_s),
-        s.speed_ratio_max,
-        o(s.force_y_push_rms_error_n),
-        o(s.force_y_hold_rms_error_n),
-        s.steps as Real,
-    ]
+    crate::report::metrics::column_values(s)
 }
 
 /// The jobs of a Monte Carlo batch: run `i` is the base scenario with the seed

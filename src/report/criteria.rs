@@ -1,7 +1,9 @@
 //! The pass criteria of every run (docs/DESIGN.md §8): the paper's §4 precision, the ring
 //! held, and the force tracked. Each is judged on its own and listed in `summary.json` with
 //! its value, limit and verdict, so that a failing run says which criterion failed and by how
-//! much.
+//! much. Defined once, in [`CRITERIA`] (name, limit, how judged): [`NAMES`] and [`judge`]
+//! derive from it.
+use super::Summary;
 use crate::Real;
 use serde::{Deserialize, Serialize};
 
@@ -30,17 +32,123 @@ pub fn hold_start(t_aligned: Real) -> Real {
     t_aligned + HOLD_SETTLE_S
 }
 
-/// The criteria's names, in the order [`judge`] lists them.
-pub const NAMES: &[&str] = &[
-    "complete",
-    "stable",
-    "face_angle_final_rad",
-    "face_gap_final_m",
-    "inplane_error_final_m",
-    "ring_held",
-    "force_y_hold_rms_error_n",
-    "force_y_push_rms_error_n",
+/// How a criterion's limit is set.
+#[derive(Debug, Clone, Copy)]
+pub enum Limit {
+    /// None: a yes/no criterion.
+    None,
+    /// A fixed limit, in the unit of the metric judged.
+    Fixed(Real),
+    /// A fraction of `|f_d|` (N).
+    OfForce(Real),
+}
+
+impl Limit {
+    /// The limit for a run whose desired C.y force is `f_d_n`.
+    pub fn value(self, f_d_n: Real) -> Option<Real> {
+        match self {
+            Limit::None => None,
+            Limit::Fixed(l) => Some(l),
+            Limit::OfForce(f) => Some(f * f_d_n.abs()),
+        }
+    }
+}
+
+/// How a criterion is judged.
+#[derive(Debug, Clone, Copy)]
+pub enum Judge {
+    /// The metric of the criterion's name ([`super::metrics::TABLE`]), finite and under the
+    /// limit; its note is the criterion's `doc`.
+    Below,
+    /// A rule of its own, on the run's summary.
+    Rule(fn(&Summary) -> Verdict),
+}
+
+/// A rule's verdict, named and given its limit by [`judge`].
+pub enum Verdict {
+    /// Judged against the limit: passes when the value is under it (a missing one fails).
+    Below(Option<Real>, String),
+    /// Not against a limit: the verdict, a value to show (if any) and the note.
+    Yes(bool, Option<Real>, String),
+}
+
+/// One pass criterion.
+#[derive(Debug, Clone, Copy)]
+pub struct CriterionDef {
+    /// Its name in `summary.json`'s `criteria` and `runs.csv`'s `failed` (a metric's name when
+    /// it judges that metric).
+    pub name: &'static str,
+    /// What it judges, in a line (the note of a [`Judge::Below`]).
+    pub doc: &'static str,
+    pub limit: Limit,
+    pub judge: Judge,
+}
+
+/// Every criterion, in the order `summary.json` lists them (the criteria defined once).
+pub const CRITERIA: &[CriterionDef] = &[
+    CriterionDef {
+        name: "complete",
+        doc: "the run ran to t_end_s",
+        limit: Limit::None,
+        judge: Judge::Rule(complete),
+    },
+    CriterionDef {
+        name: "stable",
+        doc: "no health check tripped",
+        limit: Limit::None,
+        judge: Judge::Rule(stable),
+    },
+    CriterionDef {
+        name: "face_angle_final_rad",
+        doc: "rad, final angle of the leading face to the ring face",
+        limit: Limit::Fixed(FACE_ANGLE_MAX_RAD),
+        judge: Judge::Below,
+    },
+    CriterionDef {
+        name: "face_gap_final_m",
+        doc: "m, final largest gap of the leading face's corners",
+        limit: Limit::Fixed(FACE_GAP_MAX_M),
+        judge: Judge::Below,
+    },
+    CriterionDef {
+        name: "inplane_error_final_m",
+        doc: "m, final offset of the leading face's centre from its slot",
+        limit: Limit::Fixed(INPLANE_MAX_M),
+        judge: Judge::Below,
+    },
+    CriterionDef {
+        name: "ring_held",
+        doc: "the ring force stayed above 1 N after flush",
+        limit: Limit::None,
+        judge: Judge::Rule(ring_held),
+    },
+    CriterionDef {
+        name: "force_y_hold_rms_error_n",
+        doc: "RMS of the true C.y force's error from f_d in the hold, under 5% of f_d",
+        limit: Limit::OfForce(FORCE_RMS_MAX_FRACTION),
+        judge: Judge::Rule(hold),
+    },
+    CriterionDef {
+        name: "force_y_push_rms_error_n",
+        doc: "RMS of the true C.y force's error from f_d in the push, under 5% of f_d",
+        limit: Limit::OfForce(FORCE_RMS_MAX_FRACTION),
+        judge: Judge::Rule(push),
+    },
 ];
+
+/// The criteria's names, computed at compile time from [`CRITERIA`].
+const NAME_LIST: [&str; CRITERIA.len()] = {
+    let mut out = [""; CRITERIA.len()];
+    let mut i = 0;
+    while i < CRITERIA.len() {
+        out[i] = CRITERIA[i].name;
+        i += 1;
+    }
+    out
+};
+
+/// The criteria's names, in the order [`judge`] lists them.
+pub const NAMES: &[&str] = &NAME_LIST;
 
 /// One criterion's verdict: `value` (null when the run never reached what it measures),
 /// `limit` (null for yes/no criteria) and `pass`.
@@ -55,25 +163,6 @@ pub struct Criterion {
 }
 
 impl Criterion {
-    fn below(name: &str, value: Option<Real>, limit: Real, note: &str) -> Criterion {
-        Criterion {
-            name: name.into(),
-            value,
-            limit: Some(limit),
-            pass: value.is_some_and(|v| v < limit),
-            note: note.into(),
-        }
-    }
-    fn yes(name: &str, pass: bool, value: Option<Real>, note: String) -> Criterion {
-        Criterion {
-            name: name.into(),
-            value,
-            limit: None,
-            pass,
-            note,
-        }
-    }
-
     /// `name 0.0123 > 0.005 (rad, final face angle)` or `name: note` for a yes/no criterion.
     pub fn describe(&self) -> String {
         match (self.value, self.limit) {
@@ -96,126 +185,107 @@ fn num(v: Real) -> String {
     }
 }
 
-/// What the criteria judge, gathered from a finished run.
-pub struct Judged {
-    pub stable: bool,
-    pub stop_reason: Option<String>,
-    pub complete: bool,
-    pub face_angle_rad: Real,
-    pub face_gap_m: Real,
-    pub inplane_m: Real,
-    pub t_ring_lost_s: Option<Real>,
-    pub t_aligned_s: Option<Real>,
-    /// RMS of (true C.y force − f_d) over the hold (N), None if the hold never began.
-    pub force_rms_error_n: Option<Real>,
-    /// The same in the push (tips touching, ring not yet), None if it lasted under 1 s.
-    pub force_push_rms_error_n: Option<Real>,
-    pub t_cylinder_contact_s: Option<Real>,
-    pub f_d_n: Real,
-    pub t_end_s: Real,
+/// Every criterion of a run (its summary, and its desired C.y force for the force limits),
+/// in [`CRITERIA`] order; the run passes when all pass.
+pub fn judge(s: &Summary, f_d_n: Real) -> Vec<Criterion> {
+    CRITERIA
+        .iter()
+        .map(|c| {
+            let limit = c.limit.value(f_d_n);
+            let verdict = match c.judge {
+                Judge::Below => Verdict::Below(
+                    super::metrics::get(c.name)
+                        .and_then(|m| (m.read)(s))
+                        .filter(|v| v.is_finite()),
+                    c.doc.into(),
+                ),
+                Judge::Rule(rule) => rule(s),
+            };
+            match verdict {
+                Verdict::Below(value, note) => Criterion {
+                    name: c.name.into(),
+                    value,
+                    limit,
+                    pass: value.zip(limit).is_some_and(|(v, l)| v < l),
+                    note,
+                },
+                Verdict::Yes(pass, value, note) => Criterion {
+                    name: c.name.into(),
+                    value,
+                    limit: None,
+                    pass,
+                    note,
+                },
+            }
+        })
+        .collect()
 }
 
-/// Every criterion of a run, in a fixed order; the run passes when all pass.
-pub fn judge(j: &Judged) -> Vec<Criterion> {
-    let why = j.stop_reason.clone().unwrap_or_default();
-    let force_limit = FORCE_RMS_MAX_FRACTION * j.f_d_n.abs();
-    let hold = hold_criterion(j, force_limit);
-    vec![
-        Criterion::yes(
-            "complete",
-            j.complete,
-            None,
-            if j.complete {
-                "ran to t_end_s".into()
-            } else {
-                format!("interrupted: {why}")
-            },
-        ),
-        Criterion::yes(
-            "stable",
-            j.stable,
-            None,
-            if j.stable {
-                "no health check tripped".into()
-            } else {
-                format!("diverged: {why}")
-            },
-        ),
-        Criterion::below(
-            "face_angle_final_rad",
-            Some(j.face_angle_rad).filter(|v| v.is_finite()),
-            FACE_ANGLE_MAX_RAD,
-            "rad, final angle of the leading face to the ring face",
-        ),
-        Criterion::below(
-            "face_gap_final_m",
-            Some(j.face_gap_m).filter(|v| v.is_finite()),
-            FACE_GAP_MAX_M,
-            "m, final largest gap of the leading face's corners",
-        ),
-        Criterion::below(
-            "inplane_error_final_m",
-            Some(j.inplane_m).filter(|v| v.is_finite()),
-            INPLANE_MAX_M,
-            "m, final offset of the leading face's centre from its slot",
-        ),
-        Criterion::yes(
-            "ring_held",
-            j.t_ring_lost_s.is_none(),
-            j.t_ring_lost_s,
-            match j.t_ring_lost_s {
-                None => "the ring force stayed above 1 N after flush".into(),
-                Some(t) => format!("ring lost at {t:.3} s (force under 1 N for 0.1 s)"),
-            },
-        ),
-        hold,
-        push_criterion(j, force_limit),
-    ]
+fn complete(s: &Summary) -> Verdict {
+    let note = if s.complete {
+        "ran to t_end_s".into()
+    } else {
+        format!(
+            "interrupted: {}",
+            s.stop_reason.as_deref().unwrap_or_default()
+        )
+    };
+    Verdict::Yes(s.complete, None, note)
+}
+
+fn stable(s: &Summary) -> Verdict {
+    let note = if s.stable {
+        "no health check tripped".into()
+    } else {
+        format!("diverged: {}", s.stop_reason.as_deref().unwrap_or_default())
+    };
+    Verdict::Yes(s.stable, None, note)
+}
+
+fn ring_held(s: &Summary) -> Verdict {
+    let note = match s.t_ring_lost_s {
+        None => "the ring force stayed above 1 N after flush".into(),
+        Some(t) => format!("ring lost at {t:.3} s (force under 1 N for 0.1 s)"),
+    };
+    Verdict::Yes(s.t_ring_lost_s.is_none(), s.t_ring_lost_s, note)
 }
 
 /// Force tracking in the hold: from `HOLD_SETTLE_S` after flush to the end; fails when the
 /// face never came flush, not judged when the run ends within `HOLD_SETTLE_S + HOLD_MIN_S`
 /// of the flush.
-fn hold_criterion(j: &Judged, limit: Real) -> Criterion {
-    let name = "force_y_hold_rms_error_n";
+fn hold(s: &Summary) -> Verdict {
     let what = "N, RMS of the true C.y force's error from f_d";
-    match (j.t_aligned_s, j.force_rms_error_n) {
-        (None, _) => Criterion::below(name, None, limit, &format!("{what}: the face never came flush")),
-        (Some(t), _) if j.t_end_s < hold_start(t) + HOLD_MIN_S => Criterion::yes(
-            name,
+    match s.t_aligned_s {
+        None => Verdict::Below(None, format!("{what}: the face never came flush")),
+        Some(t) if s.t_end_s < hold_start(t) + HOLD_MIN_S => Verdict::Yes(
             true,
             None,
             format!(
                 "not judged: the run ended {:.1} s after the flush ({t:.3} s), the hold is judged from {HOLD_SETTLE_S} s after it for at least {HOLD_MIN_S} s",
-                j.t_end_s - t
+                s.t_end_s - t
             ),
         ),
-        (Some(_), v) => Criterion::below(
-            name,
-            v,
-            limit,
-            &format!("{what} from {HOLD_SETTLE_S} s after flush to the end, limit 5% of f_d"),
+        Some(_) => Verdict::Below(
+            s.force_y_hold_rms_error_n,
+            format!("{what} from {HOLD_SETTLE_S} s after flush to the end, limit 5% of f_d"),
         ),
     }
 }
 
 /// Force tracking while the cylinders push the segment towards the ring: judged when that
 /// phase lasted over 1 s (a scenario whose tips touch at the ring has none).
-fn push_criterion(j: &Judged, limit: Real) -> Criterion {
-    let name = "force_y_push_rms_error_n";
-    match j.force_push_rms_error_n {
-        Some(v) => Criterion::below(
-            name,
+fn push(s: &Summary) -> Verdict {
+    match s.force_y_push_rms_error_n {
+        Some(v) => Verdict::Below(
             Some(v),
-            limit,
             "N, RMS of the true C.y force's error from f_d from 1 s after the tips touch \
-             until ring contact, limit 5% of f_d",
+             until ring contact, limit 5% of f_d"
+                .into(),
         ),
-        None => Criterion::yes(
-            name,
+        None => Verdict::Yes(
             true,
             None,
-            match j.t_cylinder_contact_s {
+            match s.t_cylinder_contact_s {
                 None => "not judged: the tips never touched".into(),
                 Some(_) => "not judged: ring contact came within 1 s of the tips'".into(),
             },

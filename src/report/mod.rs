@@ -2,6 +2,7 @@
 //! criteria, and the summary written to `summary.json`.
 
 pub mod criteria;
+pub mod metrics;
 pub mod sensing;
 mod summary;
 

@@ -3,7 +3,9 @@ use super::{criteria, sensing, Metrics};
 use crate::Real;
 use serde::{Deserialize, Serialize};
 
-/// `summary.json`: docs/DESIGN.md §8 keys, units in the names, plus a few more.
+/// `summary.json`: docs/DESIGN.md §8 keys, units in the names, plus a few more. The metrics
+/// are described in [`super::metrics::TABLE`], which also makes `runs.csv`'s columns: a new
+/// metric is a field here, its value in [`Summary::build`] and a row there.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Summary {
     pub scenario: String,
@@ -18,8 +20,6 @@ pub struct Summary {
     pub torque_x_peak_nm: Option<Real>,
     pub face_angle_final_rad: Real,
     pub face_gap_final_m: Real,
-    /// The leading face centre's offset from its slot on the ring, in the ring face's plane
-    /// (norm of the radial and tangential parts below).
     pub inplane_error_final_m: Real,
     pub stable: bool,
     pub pass: bool,
@@ -28,52 +28,34 @@ pub struct Summary {
     /// Why the run stopped early (divergence), if it did.
     pub stop_reason: Option<String>,
     pub t_end_s: Real,
-    /// Extras.
     pub selection_max_jump: Real,
     pub torque_x_peak_after_impact_nm: Option<Real>,
-    /// Mean |torque about C.x| while the segment turns flush: from 0.1 s after ring contact
-    /// until the face angle first drops below 0.005 rad (the quantity of the paper's
-    /// "τx of 800 Nm").
     pub torque_x_align_mean_nm: Option<Real>,
-    /// When the face angle first dropped below 0.005 rad after ring contact.
     pub t_aligned_s: Option<Real>,
     pub cond_max: Real,
     pub damped_samples: usize,
     pub saturated_samples: usize,
     pub ft_held_samples: usize,
-    /// The same for the controller's estimate of the segment pose (its own belief).
     pub inplane_error_estimate_final_m: Real,
-    /// The in-plane offset's parts: along the slot's radial (C.x) and tangential (C.z) axes.
     pub inplane_radial_final_m: Real,
     pub inplane_tangential_final_m: Real,
     pub inplane_estimate_radial_final_m: Real,
     pub inplane_estimate_tangential_final_m: Real,
     pub complete: bool,
-    /// When the controller fell back to position control on an F/T timeout, if it did.
     #[serde(default)]
     pub t_ft_fallback_s: Option<Real>,
-    /// The largest joint speed over its URDF velocity limit during the run (the actuators
-    /// cannot exceed 1; a run past `sim.speed_limit_factor` stops as diverging).
     #[serde(default)]
     pub speed_ratio_max: Real,
-    /// Tip impact: the sensed C.y force's peak within 0.5 s of the first tip contact, and the
-    /// time from that contact until it stays within 10% of f_d (until ring contact).
     #[serde(default)]
     pub tip_impact_peak_n: Option<Real>,
     #[serde(default)]
     pub tip_impact_settle_s: Option<Real>,
-    /// ∫ sensed C.y force dt over the first 50 ms of tip contact (N s).
     #[serde(default)]
     pub tip_impact_impulse_n_s: Option<Real>,
-    /// Contact noise in the hold: standard deviation of the sensed C.y force and of the ring
-    /// force over the last second.
     #[serde(default)]
     pub force_y_final_std_n: Option<Real>,
     #[serde(default)]
     pub ring_force_final_std_n: Option<Real>,
-    /// The hold, from 1 s after the face first came flush: the largest face angle and gap,
-    /// and when the ring was lost
-    /// (force under 1 N for 0.1 s), if it was (a lost ring fails the placement).
     #[serde(default)]
     pub face_angle_max_after_flush_rad: Option<Real>,
     #[serde(default)]
@@ -86,13 +68,10 @@ pub struct Summary {
     /// What the controller used against the truth while in contact ([`sensing`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub sensing: Option<sensing::SensingSummary>,
-    /// Force tracking in the hold (from 4 s after flush): RMS and largest |true C.y force −
-    /// f_d| (N), the true force the erector transmits (not the sensor's reading).
     #[serde(default)]
     pub force_y_hold_rms_error_n: Option<Real>,
     #[serde(default)]
     pub force_y_hold_max_error_n: Option<Real>,
-    /// The same RMS in the push, from 1 s after the tips touch until ring contact.
     #[serde(default)]
     pub force_y_push_rms_error_n: Option<Real>,
     /// Every pass criterion with its value, limit and verdict; `pass` is all of them.
@@ -129,22 +108,9 @@ pub struct FinalState {
 impl Summary {
     /// The summary of a run from its info, its metrics and its final state.
     pub fn build(info: RunInfo, m: &Metrics, fin: &FinalState) -> Summary {
-        let criteria = criteria::judge(&criteria::Judged {
-            stable: info.stable,
-            stop_reason: info.stop_reason.clone(),
-            complete: info.complete,
-            face_angle_rad: fin.face_angle_rad,
-            face_gap_m: fin.face_gap_m,
-            inplane_m: fin.inplane.0.hypot(fin.inplane.1),
-            t_ring_lost_s: m.t_ring_lost,
-            t_aligned_s: m.t_aligned,
-            force_rms_error_n: m.force_hold.stat_if_any().map(|s| s.rms),
-            force_push_rms_error_n: m.force_push.stat_if_any().map(|s| s.rms),
-            t_cylinder_contact_s: m.t_cyl,
-            f_d_n: info.f_d_n,
-            t_end_s: info.t_end_s,
-        });
-        Summary {
+        // judged on the summary itself, once it holds every metric
+        let f_d_n = info.f_d_n;
+        let mut s = Summary {
             scenario: info.scenario,
             scenario_hash: info.scenario_hash,
             seed: info.seed,
@@ -159,7 +125,7 @@ impl Summary {
             face_gap_final_m: fin.face_gap_m,
             inplane_error_final_m: fin.inplane.0.hypot(fin.inplane.1),
             stable: info.stable,
-            pass: criteria.iter().all(|c| c.pass),
+            pass: false,
             steps: info.steps,
             wall_s: info.wall_s,
             stop_reason: info.stop_reason,
@@ -193,7 +159,10 @@ impl Summary {
             force_y_hold_rms_error_n: m.force_hold.stat_if_any().map(|s| s.rms),
             force_y_hold_max_error_n: m.force_hold.stat_if_any().map(|s| s.worst.abs()),
             force_y_push_rms_error_n: m.force_push.stat_if_any().map(|s| s.rms),
-            criteria,
-        }
+            criteria: Vec::new(),
+        };
+        s.criteria = criteria::judge(&s, f_d_n);
+        s.pass = s.criteria.iter().all(|c| c.pass);
+        s
     }
 }
