@@ -18,6 +18,26 @@ pub enum Error {
     /// Bad input (scenario, URDF, sweep, trace, command line): exit 2.
     #[error("{0}")]
     Input(String),
+    /// Bad input a loader refused with its own error, kept whole: exit 2, as `Input`; the
+    /// message is that error's.
+    ///
+    /// This layer cannot name the loaders' error types (`ModelError` is in `model`,
+    /// `ScenarioError` in `scenario`, `SetupError` in `sim`, all above it in
+    /// [`crate::LAYERS`]), and moving them here would pull every layer's vocabulary into
+    /// layer 0. So the error travels boxed as `dyn Error + Send + Sync`, with the two
+    /// things a caller matches on without knowing the type: which loader refused it
+    /// ([`InputKind`]) and the scenario key at fault where the error has one. Each loader's
+    /// own `From` impl (next to its type) fills them in; a caller above that layer gets the
+    /// type back with [`Error::downcast_ref`] (a Python exception class or an FMI status by
+    /// kind, its message from the key). It is not the error's `source()`: the message
+    /// already is the inner error's, and `{:#}` would print it twice.
+    #[error("{err}")]
+    Invalid {
+        kind: InputKind,
+        /// The scenario key at fault (`robot.q_start`), when the error names one as data.
+        key: Option<String>,
+        err: Box<dyn std::error::Error + Send + Sync>,
+    },
     /// A run that completed but failed its criteria or diverged: exit 1.
     #[error("{0}")]
     RunFailed(String),
@@ -36,6 +56,20 @@ pub enum Error {
 }
 
 pub type Result<T> = std::result::Result<T, Error>;
+
+/// Which loader refused an input ([`Error::Invalid`]).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[non_exhaustive]
+pub enum InputKind {
+    /// The URDF and its meshes (`model::ModelError`).
+    Model,
+    /// The scenario file or an override (`scenario::ScenarioError`).
+    Scenario,
+    /// A scenario that loads but cannot start a run (`sim::SetupError`).
+    Setup,
+    /// A sweep file (`batch::sweep::SweepError`).
+    Sweep,
+}
 
 /// Exit codes, as the table above.
 pub mod exit {
@@ -65,9 +99,51 @@ impl Error {
         }
     }
 
+    /// A loader's error, its kind and key: see [`Error::Invalid`].
+    pub fn invalid(
+        kind: InputKind,
+        key: Option<String>,
+        err: impl std::error::Error + Send + Sync + 'static,
+    ) -> Error {
+        Error::Invalid {
+            kind,
+            key,
+            err: Box::new(err),
+        }
+    }
+
+    /// Bad input (exit 2), as a string or as a loader's error.
+    pub fn is_input(&self) -> bool {
+        matches!(self, Error::Input(_) | Error::Invalid { .. })
+    }
+
+    /// The loader that refused the input, for an [`Error::Invalid`].
+    pub fn input_kind(&self) -> Option<InputKind> {
+        match self {
+            Error::Invalid { kind, .. } => Some(*kind),
+            _ => None,
+        }
+    }
+
+    /// The scenario key at fault, when the loader's error names one.
+    pub fn key(&self) -> Option<&str> {
+        match self {
+            Error::Invalid { key, .. } => key.as_deref(),
+            _ => None,
+        }
+    }
+
+    /// The loader's own error, if it is a `T`: `e.downcast_ref::<SetupError>()`.
+    pub fn downcast_ref<T: std::error::Error + 'static>(&self) -> Option<&T> {
+        match self {
+            Error::Invalid { err, .. } => err.downcast_ref::<T>(),
+            _ => None,
+        }
+    }
+
     pub fn exit_code(&self) -> u8 {
         match self {
-            Error::Input(_) => exit::BAD_INPUT,
+            Error::Input(_) | Error::Invalid { .. } => exit::BAD_INPUT,
             Error::RunFailed(_) => exit::RUN_FAILED,
             Error::Interrupted(s, _) => (128 + s).clamp(129, 255) as u8,
             Error::Io { .. } => exit::IO,

@@ -182,8 +182,8 @@ impl RunDir {
         copy.urdf = here(urdf);
         // the package roots the run searched (the scenario's, then --package-path), so that
         // the replay finds the same meshes
-        let cli = crate::model::mesh::cli_package_dirs();
-        let dirs = sc.robot.package_dirs.iter().chain(cli);
+        let dirs = sc.robot.package_dirs.iter();
+        let dirs = dirs.chain(&sc.robot.extra_package_dirs);
         copy.robot.package_paths = dirs.map(|d| here(d)).collect();
         let body = toml::to_string(&copy).map_err(|e| {
             Error::io(

@@ -71,6 +71,13 @@ pub struct SweepError {
     pub message: String,
 }
 
+/// Bad input of kind `Sweep`, the error kept.
+impl From<SweepError> for Error {
+    fn from(e: SweepError) -> Self {
+        Error::invalid(crate::error::InputKind::Sweep, None, e)
+    }
+}
+
 /// The expanded sweep: parameter names and one value vector per point.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Points {
@@ -219,7 +226,7 @@ pub fn jobs(
     path: &Path,
     sets: &[String],
 ) -> anyhow::Result<(SweepFile, Points, PathBuf, Vec<super::Job>)> {
-    let mut sw = load_sweep(path).map_err(|e| Error::Input(e.to_string()))?;
+    let mut sw = load_sweep(path).map_err(Error::from)?;
     sw.set.extend(sets.iter().cloned());
     let pts = expand(&sw).map_err(|e| Error::Input(format!("{}: {e}", path.display())))?;
     let base_path = path.parent().unwrap_or(Path::new(".")).join(&sw.base);
@@ -239,8 +246,8 @@ pub fn jobs(
             .zip(p)
             .map(|(k, v)| format!("{k}={v}"))
             .collect();
-        let sc = crate::scenario::apply_sets_as(&base, &sets, path, "param")
-            .map_err(|e| Error::Input(e.to_string()))?;
+        let sc =
+            crate::scenario::apply_sets_as(&base, &sets, path, "param").map_err(Error::from)?;
         for k in 0..sw.runs_per_point {
             let index = i * sw.runs_per_point + k;
             let mut s = sc.clone();

@@ -1,5 +1,6 @@
 //! `erector bench [SCENARIO] [--json]`: medians and spread of the costs that matter, with
 //! warm-up and many repetitions (wall clock; no timed assertions anywhere in the tests).
+use super::args::{help_text, SetArgs};
 use crate::batch;
 use crate::control::Controller;
 use crate::dynamics::{self, crba::crba, jacobian, rnea::rnea, DynData};
@@ -13,6 +14,10 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 #[derive(Args, Debug)]
+#[command(mut_arg(
+    "sets",
+    help_text("Scenario overrides, as for `run` (e.g. --set sim.solver_iterations=1)")
+))]
 pub struct BenchArgs {
     /// The scenario (default scenarios/paper.toml, or the copy of it built into the binary
     /// when run outside the checkout).
@@ -23,9 +28,8 @@ pub struct BenchArgs {
     /// Runs per Monte Carlo throughput measurement.
     #[arg(long, default_value_t = 4)]
     pub mc_runs: usize,
-    /// Scenario overrides, as for `run` (e.g. --set sim.solver_iterations=1).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
+    #[command(flatten)]
+    pub set: SetArgs,
     /// Only the full loop (the paper run, both contact modes): for configuration tables.
     #[arg(long)]
     pub loop_only: bool,
@@ -213,9 +217,11 @@ fn whole_run(
     Ok(best)
 }
 
-pub fn run(a: BenchArgs) -> anyhow::Result<()> {
+/// `package_dirs`: the command line's `--package-path` roots.
+pub fn run(a: BenchArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     let (path, _keep) = bench_scenario(a.scenario.as_deref())?;
-    let sc = scenario::load(&path, &a.sets, None, None)?;
+    let mut sc = scenario::load(&path, &a.set.sets, None, None)?;
+    sc.robot.extra_package_dirs = package_dirs.to_vec();
     let urdf = sim::setup::resolve_urdf(&sc, &path);
     let b = sim::build(&sc, &urdf)?;
     let k = kernels(&b, &sc);

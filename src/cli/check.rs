@@ -1,28 +1,31 @@
 //! `erector check SCENARIO|SWEEPFILE`: validates without running.
+use super::args::{help_text, ScenarioArgs};
 use crate::batch;
 use crate::error::Error;
-use crate::scenario;
 use crate::sim;
 use clap::Args;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
+#[command(
+    mut_arg("scenario", help_text("A scenario or a sweep file")),
+    mut_arg("sets", help_text("Override a scenario value (as for `run`)"))
+)]
 pub struct CheckArgs {
-    /// A scenario or a sweep file.
-    pub scenario: PathBuf,
-    /// Override a scenario value (as for `run`).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
+    #[command(flatten)]
+    pub input: ScenarioArgs,
 }
 
-pub fn run(a: CheckArgs) -> anyhow::Result<()> {
-    let path = &a.scenario;
+/// `package_dirs`: the command line's `--package-path` roots.
+pub fn run(a: CheckArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
+    let path = &a.input.scenario;
     let text = std::fs::read_to_string(path)
         .map_err(|e| Error::Input(format!("{}: cannot read the file: {e}", path.display())))?;
     // a sweep file: its `param` or a key only sweeps have (a sweep without parameters is
     // then refused as one, not read as a scenario inheriting its base)
     if batch::sweep::is_sweep_text(&text) {
-        let (sw, pts, urdf, jobs) = batch::sweep::jobs(path, &a.sets)?;
+        let (sw, pts, urdf, mut jobs) = batch::sweep::jobs(path, &a.input.set.sets)?;
+        super::search_also(&mut jobs, package_dirs);
         for j in &jobs {
             sim::build(&j.scenario, &urdf)
                 .map_err(|e| Error::Input(format!("{}: point {}: {e}", path.display(), j.index)))?;
@@ -37,8 +40,7 @@ pub fn run(a: CheckArgs) -> anyhow::Result<()> {
         );
         return Ok(());
     }
-    let sc = scenario::load(path, &a.sets, None, None)?;
-    let urdf = sim::setup::resolve_urdf(&sc, path);
+    let (sc, urdf) = a.input.load(None, None, package_dirs)?;
     let b = sim::build(&sc, &urdf)?;
     let layout = b.plant.truth().layout().clone();
     println!(

@@ -1,6 +1,7 @@
 //! `erector compare SCENARIO`: the same scenario and seed in engine and analytic contact,
 //! time-aligned: DIR/compare.json (both summaries, their differences) and DIR/compare.csv
 //! (the two traces side by side).
+use super::args::{help_text, OutArgs, ScenarioArgs};
 use crate::error::{Error, IoContext};
 use crate::output::{partial, write_json, RunDir};
 use crate::report::Summary;
@@ -12,15 +13,25 @@ use std::io::{BufWriter, Write};
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug)]
+#[command(
+    mut_arg(
+        "scenario",
+        help_text("The scenario file (TOML), run once in each contact mode")
+    ),
+    mut_arg(
+        "out",
+        help_text("Output directory (default runs/<scenario name>-compare/)")
+    ),
+    mut_arg(
+        "sets",
+        help_text("Override a scenario value: --set ring.rot_x_rad=0.08 (repeatable)")
+    )
+)]
 pub struct CompareArgs {
-    /// The scenario file (TOML), run once in each contact mode.
-    pub scenario: PathBuf,
-    /// Output directory (default runs/<scenario name>-compare/).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Override a scenario value: --set ring.rot_x_rad=0.08 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
+    #[command(flatten)]
+    pub out: OutArgs,
+    #[command(flatten)]
+    pub input: ScenarioArgs,
     /// Seed of every random draw (model error, sensor noise), the same in both modes.
     #[arg(long)]
     pub seed: Option<u64>,
@@ -84,13 +95,10 @@ pub struct TraceDiff {
     pub samples: usize,
 }
 
-pub fn run(a: CompareArgs) -> anyhow::Result<()> {
-    let sc = scenario::load(&a.scenario, &a.sets, a.seed, None)?;
-    let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-compare", sc.name)));
+/// `package_dirs`: the command line's `--package-path` roots.
+pub fn run(a: CompareArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
+    let (sc, urdf) = a.input.load(a.seed, None, package_dirs)?;
+    let out = a.out.dir(&format!("{}-compare", sc.name));
     if a.replay {
         super::replay::require_rerun(&out)?;
     }
@@ -167,7 +175,8 @@ pub fn run(a: CompareArgs) -> anyhow::Result<()> {
         crate::figures::compare_figures(&out)?;
     }
     if a.replay {
-        super::replay::write_recording(&out, &out.join("replay.rrd"), 1, a.quiet || a.json)?;
+        let quiet = a.quiet || a.json;
+        super::replay::write_recording(&out, &out.join("replay.rrd"), 1, quiet, package_dirs)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(&j)?);

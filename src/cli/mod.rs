@@ -1,5 +1,8 @@
-//! Command-line interface: one small module a command, each `pub fn run(args) -> Result<()>`;
-//! only `main` turns errors into exit codes ([`crate::error`]).
+//! Command-line interface: one small module a command, each `pub fn run(args, package_dirs)
+//! -> Result<()>` (`package_dirs`: the global `--package-path`, checked, passed down to what
+//! loads a robot); the options several commands share are declared once in [`args`]. Only
+//! `main` turns errors into exit codes ([`crate::error`]).
+pub mod args;
 pub mod batch_run;
 pub mod bench;
 pub mod check;
@@ -12,8 +15,10 @@ pub mod ring;
 pub mod run;
 pub mod sweep;
 
+use crate::error::Error;
 use crate::scenario::ContactMode;
 use clap::{Parser, Subcommand};
+use std::path::PathBuf;
 
 #[derive(Parser, Debug)]
 #[command(
@@ -28,7 +33,7 @@ pub struct Cli {
     /// it), searched after a scenario's `robot.package_paths` and before ROS_PACKAGE_PATH
     /// (repeatable; any command that loads a robot).
     #[arg(long = "package-path", global = true, value_name = "DIR")]
-    pub package_path: Vec<std::path::PathBuf>,
+    pub package_path: Vec<PathBuf>,
 }
 
 #[derive(Subcommand, Debug)]
@@ -65,7 +70,7 @@ pub enum Command {
     /// Example: erector plot runs/paper (after `erector run scenarios/paper.toml`)
     Plot {
         /// A finished run, Monte Carlo (with --traces), comparison or sweep directory.
-        dir: std::path::PathBuf,
+        dir: PathBuf,
     },
     /// A Rerun recording (.rrd) of a finished run or compare: the 3D scene, forces and curves
     /// on one timeline (needs the `rerun` feature); `--stills OUTDIR`: PNG stills instead.
@@ -84,33 +89,24 @@ pub enum Command {
 }
 
 pub fn run(cli: Cli) -> anyhow::Result<()> {
-    let mut dirs = Vec::new();
-    for d in &cli.package_path {
-        // absolute, so that a run's scenario copy names them from its own directory
-        let abs = std::fs::canonicalize(d).ok().filter(|p| p.is_dir());
-        dirs.push(abs.ok_or_else(|| {
-            crate::error::Error::Input(format!("--package-path {}: not a directory", d.display()))
-        })?);
-    }
-    crate::model::mesh::set_cli_package_dirs(dirs);
+    let dirs = package_dirs(&cli.package_path)?;
+    let dirs = dirs.as_slice();
     match cli.command {
-        Command::Model(c) => model::run(c),
-        Command::Run(a) => run::run(a),
-        Command::Montecarlo(a) => montecarlo::run(a),
+        Command::Model(c) => model::run(c, dirs),
+        Command::Run(a) => run::run(a, dirs),
+        Command::Montecarlo(a) => montecarlo::run(a, dirs),
         Command::Merge(a) => merge::run(a),
-        Command::Compare(a) => compare::run(a),
-        Command::Sweep(a) => sweep::run(a),
-        Command::Bench(a) => bench::run(a),
-        Command::Replay(a) => replay::run(a),
-        Command::Check(a) => check::run(a),
-        Command::Ring(a) => ring::run(a),
+        Command::Compare(a) => compare::run(a, dirs),
+        Command::Sweep(a) => sweep::run(a, dirs),
+        Command::Bench(a) => bench::run(a, dirs),
+        Command::Replay(a) => replay::run(a, dirs),
+        Command::Check(a) => check::run(a, dirs),
+        Command::Ring(a) => ring::run(a, dirs),
         Command::Plot { dir } => {
             // what the figures read is input (exit 2); a figure that cannot be written is I/O
-            let figs = crate::figures::plot_dir(&dir).map_err(|e| {
-                match e.downcast::<crate::error::Error>() {
-                    Ok(x) => x,
-                    Err(e) => crate::error::Error::Input(format!("{e:#}")),
-                }
+            let figs = crate::figures::plot_dir(&dir, dirs).map_err(|e| {
+                let input = |e: anyhow::Error| Error::Input(format!("{e:#}"));
+                e.downcast::<Error>().unwrap_or_else(input)
             })?;
             println!(
                 "wrote {} in {} (.svg and .png)",
@@ -119,6 +115,27 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
             );
             Ok(())
         }
+    }
+}
+
+/// The `--package-path` directories, made absolute (so that a run's scenario copy names
+/// them from its own directory): every command that loads a robot is given them.
+fn package_dirs(given: &[PathBuf]) -> crate::error::Result<Vec<PathBuf>> {
+    let mut dirs = Vec::new();
+    for d in given {
+        let abs = std::fs::canonicalize(d).ok().filter(|p| p.is_dir());
+        dirs.push(abs.ok_or_else(|| {
+            Error::Input(format!("--package-path {}: not a directory", d.display()))
+        })?);
+    }
+    Ok(dirs)
+}
+
+/// Every job's scenario searching `package_dirs` after its own package paths (the jobs of a
+/// sweep file, which loads its scenarios itself).
+pub fn search_also(jobs: &mut [crate::batch::Job], package_dirs: &[PathBuf]) {
+    for j in jobs {
+        j.scenario.robot.extra_package_dirs = package_dirs.to_vec();
     }
 }
 

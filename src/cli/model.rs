@@ -71,8 +71,13 @@ struct Inspect {
     condition_number: f64,
 }
 
-fn load(path: &PathBuf) -> anyhow::Result<RobotModel> {
-    RobotModel::from_file(path).map_err(|e| Error::Input(e.to_string()).into())
+/// The URDF at `path`, its `package://` meshes searched in `package_dirs` first.
+fn load(path: &PathBuf, package_dirs: &[PathBuf]) -> anyhow::Result<RobotModel> {
+    let opts = crate::model::LoadOptions {
+        package_dirs: package_dirs.to_vec(),
+        ..Default::default()
+    };
+    Ok(RobotModel::from_file_with(path, &opts).map_err(Error::from)?)
 }
 
 fn vector(arg: &Option<String>, n: usize, what: &str, file: &PathBuf) -> anyhow::Result<Vec<f64>> {
@@ -121,10 +126,11 @@ pub fn condition_number(j: &nalgebra::DMatrix<f64>) -> f64 {
     sv.max() / sv.min()
 }
 
-pub fn run(cmd: ModelCmd) -> anyhow::Result<()> {
+/// `package_dirs`: the command line's `--package-path` roots.
+pub fn run(cmd: ModelCmd, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     match cmd {
         ModelCmd::Check { urdf } => {
-            let m = load(&urdf)?;
+            let m = load(&urdf, package_dirs)?;
             let meshes: Vec<usize> = (m.description.links.iter())
                 .flat_map(|l| &l.collision)
                 .filter_map(|c| match &c.shape {
@@ -149,7 +155,7 @@ pub fn run(cmd: ModelCmd) -> anyhow::Result<()> {
             Ok(())
         }
         ModelCmd::Inspect(a) => {
-            let m = load(&a.urdf)?;
+            let m = load(&a.urdf, package_dirs)?;
             let n = m.nq();
             let q = vector(&a.q, n, "q", &a.urdf)?;
             let qd = vector(&a.qd, n, "qd", &a.urdf)?;

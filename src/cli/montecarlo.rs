@@ -1,16 +1,30 @@
 //! `erector montecarlo SCENARIO --runs N`: a batch over the controller-model error.
+use super::args::{help_text, OutArgs, ScenarioArgs};
 use super::ContactArg;
 use crate::batch;
 use crate::error::Error;
-use crate::scenario;
 use crate::sim;
 use clap::Args;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
+#[command(
+    mut_arg(
+        "scenario",
+        help_text("The scenario file (TOML); every run is it with its own seed")
+    ),
+    mut_arg(
+        "out",
+        help_text("Output directory (default runs/<scenario name>-montecarlo/)")
+    ),
+    mut_arg(
+        "sets",
+        help_text(
+            "Override a scenario value for every run: --set ring.rot_x_rad=0.08 (repeatable)"
+        )
+    )
+)]
 pub struct MonteCarloArgs {
-    /// The scenario file (TOML); every run is it with its own seed.
-    pub scenario: PathBuf,
     /// Number of runs (each with its own controller-model draw).
     #[arg(long)]
     pub runs: usize,
@@ -23,12 +37,10 @@ pub struct MonteCarloArgs {
     /// Run only shard I of K (runs with index % K == I), e.g. --shard 0/3.
     #[arg(long)]
     pub shard: Option<String>,
-    /// Output directory (default runs/<scenario name>-montecarlo/).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Override a scenario value for every run: --set ring.rot_x_rad=0.08 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
+    #[command(flatten)]
+    pub out: OutArgs,
+    #[command(flatten)]
+    pub input: ScenarioArgs,
     /// Contact model (default: the scenario's).
     #[arg(long, value_enum)]
     pub contact: Option<ContactArg>,
@@ -53,7 +65,8 @@ pub struct MonteCarloArgs {
     pub force: bool,
 }
 
-pub fn run(a: MonteCarloArgs) -> anyhow::Result<()> {
+/// `package_dirs`: the command line's `--package-path` roots.
+pub fn run(a: MonteCarloArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     if a.runs == 0 {
         return Err(Error::Input("--runs 0: a Monte Carlo needs at least one run".into()).into());
     }
@@ -63,7 +76,9 @@ pub fn run(a: MonteCarloArgs) -> anyhow::Result<()> {
         )
         .into());
     }
-    let sc = scenario::load(&a.scenario, &a.sets, None, a.contact.map(Into::into))?;
+    let (sc, urdf) = a
+        .input
+        .load(None, a.contact.map(Into::into), package_dirs)?;
     let shard = a
         .shard
         .as_deref()
@@ -71,13 +86,9 @@ pub fn run(a: MonteCarloArgs) -> anyhow::Result<()> {
         .transpose()?
         .unwrap_or((0, 1));
     let seed = a.seed.unwrap_or(sc.seed);
-    let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
     // validate once before spending cores
     sim::build(&sc, &urdf)?;
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(format!("{}-montecarlo", sc.name)));
+    let out = a.out.dir(&format!("{}-montecarlo", sc.name));
     let indices = batch::shard_indices(a.runs, shard);
     let meta = serde_json::json!({
         "kind": "montecarlo", "scenario": sc.name,

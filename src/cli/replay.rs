@@ -31,11 +31,15 @@ pub fn require_rerun(dir: &Path) -> anyhow::Result<()> {
 }
 
 /// Loads every run in `dir` (one, or a compare's two), each trace thinned to about
-/// `max_rows` rows.
-pub fn load_runs(dir: &Path, max_rows: usize) -> anyhow::Result<Vec<Replay>> {
+/// `max_rows` rows; `package_dirs` searched after the runs' own package paths.
+pub fn load_runs(
+    dir: &Path,
+    max_rows: usize,
+    package_dirs: &[PathBuf],
+) -> anyhow::Result<Vec<Replay>> {
     let runs: Vec<Replay> = replay::run_dirs(dir)?
         .iter()
-        .map(|(label, d)| Replay::load_at_most(label, d, max_rows))
+        .map(|(label, d)| Replay::load_with(label, d, max_rows, package_dirs))
         .collect::<anyhow::Result<_>>()?;
     // a compare's two runs share the URDF: its notes once
     if let Some(r) = runs.first() {
@@ -51,12 +55,18 @@ pub fn load_runs(dir: &Path, max_rows: usize) -> anyhow::Result<Vec<Replay>> {
 const STILL_ROWS: usize = 20_000;
 
 /// Writes the recording of `dir` to `out` and, unless `quiet`, prints one line about it.
-pub fn write_recording(dir: &Path, out: &Path, every: usize, quiet: bool) -> anyhow::Result<()> {
+pub fn write_recording(
+    dir: &Path,
+    out: &Path,
+    every: usize,
+    quiet: bool,
+    package_dirs: &[PathBuf],
+) -> anyhow::Result<()> {
     require_rerun(dir)?;
     if every == 0 {
         return Err(Error::Input("--every: must be at least 1".into()).into());
     }
-    let runs = load_runs(dir, usize::MAX)?;
+    let runs = load_runs(dir, usize::MAX, package_dirs)?;
     #[cfg(feature = "rerun")]
     {
         let bytes = replay::rerun::write(&runs, out, every)?;
@@ -80,13 +90,14 @@ pub fn write_recording(dir: &Path, out: &Path, every: usize, quiet: bool) -> any
     Ok(())
 }
 
-pub fn run(a: ReplayArgs) -> anyhow::Result<()> {
+/// `package_dirs`: the command line's `--package-path` roots.
+pub fn run(a: ReplayArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     let want_rrd = a.out.is_some() || a.stills.is_none();
     if want_rrd {
         require_rerun(&a.dir)?;
     }
     if let Some(outdir) = &a.stills {
-        let runs = load_runs(&a.dir, STILL_ROWS)?;
+        let runs = load_runs(&a.dir, STILL_ROWS, package_dirs)?;
         let many = runs.len() > 1;
         for r in &runs {
             let files = crate::replay::stills::write_stills(r, outdir, many)?;
@@ -96,7 +107,7 @@ pub fn run(a: ReplayArgs) -> anyhow::Result<()> {
     }
     if want_rrd {
         let out = a.out.clone().unwrap_or_else(|| a.dir.join("replay.rrd"));
-        write_recording(&a.dir, &out, a.every, false)?;
+        write_recording(&a.dir, &out, a.every, false, package_dirs)?;
     }
     Ok(())
 }

@@ -4,6 +4,7 @@
 //! (quality and cycle time), DIR/ring.svg/.png, and each segment's two runs in
 //! DIR/segNN_slotK/{travel,place}/. With `--runs N`: N rings over the model error (seeds
 //! as `montecarlo`), DIR/rings.csv and DIR/summary.json, no traces.
+use super::args::{help_text, OutArgs, ScenarioArgs};
 use crate::error::Error;
 use crate::ring::report::{joints_csv, placed_csv, ring_csv, summarize, RingSummary};
 use crate::ring::{self, report::csv_opt};
@@ -14,15 +15,22 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug, Clone)]
+#[command(
+    mut_arg(
+        "scenario",
+        help_text("The scenario file (TOML) with a [ring_build] section")
+    ),
+    mut_arg("out", help_text("Output directory (default runs/<scenario name>/)")),
+    mut_arg(
+        "sets",
+        help_text("Override a scenario value: --set ring_build.key_taper_deg=7 (repeatable)")
+    )
+)]
 pub struct RingArgs {
-    /// The scenario file (TOML) with a [ring_build] section.
-    pub scenario: PathBuf,
-    /// Output directory (default runs/<scenario name>/).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Override a scenario value: --set ring_build.key_taper_deg=7 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
+    #[command(flatten)]
+    pub out: OutArgs,
+    #[command(flatten)]
+    pub input: ScenarioArgs,
     /// Seed of every random draw (the model error; a Monte Carlo's rings derive theirs).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -37,34 +45,31 @@ pub struct RingArgs {
     pub quiet: bool,
 }
 
-fn load(a: &RingArgs) -> anyhow::Result<(Scenario, PathBuf)> {
-    let sc = scenario::load(&a.scenario, &a.sets, a.seed, None)?;
+fn load(a: &RingArgs, package_dirs: &[PathBuf]) -> anyhow::Result<(Scenario, PathBuf)> {
+    let (sc, urdf) = a.input.load(a.seed, None, package_dirs)?;
     if sc.ring_build.is_none() {
         return Err(Error::Input(format!(
             "{}: no [ring_build] section: `erector ring` builds the ring it describes (see scenarios/ring.toml)",
-            a.scenario.display()
+            a.input.scenario.display()
         ))
         .into());
     }
     if sc.contact != scenario::ContactMode::Engine {
         return Err(Error::Input(format!(
             "{}: contact = \"{}\": a ring is built in engine contact only (the analytic law knows no neighbours)",
-            a.scenario.display(),
+            a.input.scenario.display(),
             sc.contact.as_str()
         ))
         .into());
     }
-    let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
     Ok((sc, urdf))
 }
 
-pub fn run(a: RingArgs) -> anyhow::Result<()> {
-    let (sc, urdf) = load(&a)?;
+/// `package_dirs`: the command line's `--package-path` roots.
+pub fn run(a: RingArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
+    let (sc, urdf) = load(&a, package_dirs)?;
     sim::install_interrupt_handler();
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(&sc.name));
+    let out = a.out.dir(&sc.name);
     crate::output::make_dir(&out)?;
     let _lock = crate::output::lock_dir(&out)?;
     let files = [
@@ -194,7 +199,7 @@ fn montecarlo(
     // a ring its own draw cannot build (a pose its model puts out of reach) is a failed
     // ring; the same refusal for every ring is the scenario's (bad input), any other error
     // stops the batch
-    let input = |e: &anyhow::Error| matches!(e.downcast_ref::<Error>(), Some(Error::Input(_)));
+    let input = |e: &anyhow::Error| e.downcast_ref::<Error>().is_some_and(Error::is_input);
     if rings.iter().all(|r| r.as_ref().is_err_and(input)) {
         return Err(rings.into_iter().find_map(|r| r.err()).expect("n > 0"));
     }

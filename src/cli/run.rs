@@ -1,4 +1,5 @@
 //! `erector run SCENARIO`: one placement, trace and summary.
+use super::args::{help_text, OutArgs, ScenarioArgs};
 use super::ContactArg;
 use crate::error::Error;
 use crate::output::RunDir;
@@ -9,15 +10,19 @@ use clap::Args;
 use std::path::{Path, PathBuf};
 
 #[derive(Args, Debug, Clone)]
+#[command(
+    mut_arg("scenario", help_text("The scenario file (TOML)")),
+    mut_arg("out", help_text("Output directory (default runs/<scenario name>/)")),
+    mut_arg(
+        "sets",
+        help_text("Override a scenario value: --set ring.rot_x_rad=0.08 (repeatable)")
+    )
+)]
 pub struct RunArgs {
-    /// The scenario file (TOML).
-    pub scenario: PathBuf,
-    /// Output directory (default runs/<scenario name>/).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
-    /// Override a scenario value: --set ring.rot_x_rad=0.08 (repeatable).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
+    #[command(flatten)]
+    pub out: OutArgs,
+    #[command(flatten)]
+    pub input: ScenarioArgs,
     /// Seed of every random draw (model error, sensor noise).
     #[arg(long)]
     pub seed: Option<u64>,
@@ -41,15 +46,14 @@ pub struct RunArgs {
     pub force: bool,
 }
 
-pub fn run(a: RunArgs) -> anyhow::Result<()> {
-    let sc = scenario::load(&a.scenario, &a.sets, a.seed, a.contact.map(Into::into))?;
+/// `package_dirs`: the command line's `--package-path` roots.
+pub fn run(a: RunArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
+    let (sc, urdf) = a
+        .input
+        .load(a.seed, a.contact.map(Into::into), package_dirs)?;
     sim::install_interrupt_handler();
-    let urdf = sim::setup::resolve_urdf(&sc, &a.scenario);
     let mut built = sim::build(&sc, &urdf)?;
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(&sc.name));
+    let out = a.out.dir(&sc.name);
     if a.replay {
         super::replay::require_rerun(&out)?;
     }
@@ -74,10 +78,11 @@ pub fn run(a: RunArgs) -> anyhow::Result<()> {
     let s = &result.summary;
     dir.finish(Some(trace), s)?;
     if a.plot {
-        crate::figures::run_figures(&out)?;
+        crate::figures::run_figures(&out, package_dirs)?;
     }
     if a.replay {
-        super::replay::write_recording(&out, &out.join("replay.rrd"), 1, a.quiet || a.json)?;
+        let quiet = a.quiet || a.json;
+        super::replay::write_recording(&out, &out.join("replay.rrd"), 1, quiet, package_dirs)?;
     }
     if a.json {
         println!("{}", serde_json::to_string_pretty(s)?);

@@ -1,4 +1,5 @@
 //! `erector sweep SWEEPFILE`: scenario keys varied over lists, grids or a Latin hypercube.
+use super::args::{help_text, OutArgs, SetArgs};
 use crate::batch;
 use crate::error::Error;
 use crate::sim;
@@ -6,22 +7,29 @@ use clap::Args;
 use std::path::PathBuf;
 
 #[derive(Args, Debug)]
+#[command(
+    mut_arg("out", help_text("Output directory (default runs/<sweep name>/)")),
+    mut_arg(
+        "sets",
+        help_text(concat!(
+            "Override a base-scenario value for every point: --set sim.t_end_s=20 (repeatable; ",
+            "applied after the file's own `set`, before the parameters)"
+        ))
+    )
+)]
 pub struct SweepArgs {
     /// The sweep file (TOML: base scenario, parameters; format in the README, Sweeps).
     pub sweep: PathBuf,
-    /// Override a base-scenario value for every point: --set sim.t_end_s=20 (repeatable;
-    /// applied after the file's own `set`, before the parameters).
-    #[arg(long = "set", value_name = "KEY=VALUE")]
-    pub sets: Vec<String>,
+    #[command(flatten)]
+    pub set: SetArgs,
     /// Worker threads (default: the machine's cores).
     #[arg(long)]
     pub jobs: Option<usize>,
     /// Run only shard I of K (runs with index % K == I).
     #[arg(long)]
     pub shard: Option<String>,
-    /// Output directory (default runs/<sweep name>/).
-    #[arg(long)]
-    pub out: Option<PathBuf>,
+    #[command(flatten)]
+    pub out: OutArgs,
     /// No progress bar or human summary.
     #[arg(long)]
     pub quiet: bool,
@@ -40,8 +48,10 @@ pub struct SweepArgs {
     pub force: bool,
 }
 
-pub fn run(a: SweepArgs) -> anyhow::Result<()> {
-    let (sw, pts, urdf, all) = batch::sweep::jobs(&a.sweep, &a.sets)?;
+/// `package_dirs`: the command line's `--package-path` roots.
+pub fn run(a: SweepArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
+    let (sw, pts, urdf, mut all) = batch::sweep::jobs(&a.sweep, &a.set.sets)?;
+    super::search_also(&mut all, package_dirs);
     // validate the geometry of every point before spending cores
     for j in &all {
         sim::build(&j.scenario, &urdf)
@@ -58,10 +68,7 @@ pub fn run(a: SweepArgs) -> anyhow::Result<()> {
         .filter(|j| j.index % shard.1 == shard.0)
         .cloned()
         .collect();
-    let out = a
-        .out
-        .clone()
-        .unwrap_or_else(|| PathBuf::from("runs").join(&sw.name));
+    let out = a.out.dir(&sw.name);
     // the batch is its points' scenarios: a change to the base file or a --set is a new batch
     let mut hashes = String::new();
     for j in &all {

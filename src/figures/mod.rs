@@ -10,16 +10,17 @@ pub mod slot;
 
 pub use passmap::sweep_figures;
 use plot::{figure, read_columns, read_derived, series, Derived, Panel, Series};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 type V3 = nalgebra::Vector3<crate::Real>;
 type Columns = std::collections::HashMap<String, Vec<f64>>;
 
-/// Fig. 9-11 and 13 of one run directory (with trace.csv and scenario.toml).
-pub fn run_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
+/// Fig. 9-11 and 13 of one run directory (with trace.csv and scenario.toml); the URDF's
+/// packages also searched in `package_dirs` (the command line's `--package-path`).
+pub fn run_figures(dir: &Path, package_dirs: &[PathBuf]) -> anyhow::Result<Vec<String>> {
     let rows = crate::output::check_run_dir(dir)?.summary.trace_rows;
     let (slot, where_) = if dir.join("scenario.toml").is_file() {
-        let s = slot::slot_of_run(dir)?;
+        let s = slot::slot_of_run_with(dir, package_dirs)?;
         let name = slot::slot_name(s.angle_deg());
         (s, name)
     } else {
@@ -294,8 +295,9 @@ pub fn compare_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
     Ok(vec!["fig_compare".into()])
 }
 
-/// Draws whatever `dir` holds: a run, a Monte Carlo batch, or a comparison.
-pub fn plot_dir(dir: &Path) -> anyhow::Result<Vec<String>> {
+/// Draws whatever `dir` holds: a run, a Monte Carlo batch, or a comparison (`package_dirs`
+/// as for [`run_figures`]).
+pub fn plot_dir(dir: &Path, package_dirs: &[PathBuf]) -> anyhow::Result<Vec<String>> {
     if !dir.is_dir() {
         anyhow::bail!("{}: no such directory", dir.display());
     }
@@ -319,7 +321,7 @@ pub fn plot_dir(dir: &Path) -> anyhow::Result<Vec<String>> {
     .any(|f| dir.join(f).exists())
     {
         // a run, finished or not: its manifest says which
-        run_figures(dir)
+        run_figures(dir, package_dirs)
     } else {
         anyhow::bail!(
             "{}: neither a run (summary.json, trace.csv), a batch (batch.json, runs.csv) nor a comparison (compare.json)",

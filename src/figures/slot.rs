@@ -4,7 +4,7 @@
 use crate::scene::constraint_frame;
 use crate::Real;
 use nalgebra::{Matrix3, Vector3};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 /// The orientation of C in W and the segment's start position, of one run.
 pub struct Slot {
@@ -44,7 +44,13 @@ pub fn slot_name(angle_deg: Real) -> String {
 /// The slot of the run in `dir`, from `DIR/scenario.toml` (the model's forward kinematics
 /// at the start state, the scene's layout, C from the tips that can act, as the sim does).
 pub fn slot_of_run(dir: &Path) -> anyhow::Result<Slot> {
-    let start = crate::sim::RunStart::of(dir)?;
+    slot_of_run_with(dir, &[])
+}
+
+/// As [`slot_of_run`], the URDF's packages also searched in `package_dirs` (the command
+/// line's `--package-path`).
+pub fn slot_of_run_with(dir: &Path, package_dirs: &[PathBuf]) -> anyhow::Result<Slot> {
+    let start = crate::sim::RunStart::of_with(dir, package_dirs)?;
     let p = start.X_WT0.translation.vector;
     let tips: Vec<Vector3<Real>> = start.layout.acting().map(|c| c.p0_W).collect();
     let (_, R_WC) = constraint_frame(&tips, &p);

@@ -95,8 +95,9 @@ impl ModelError {
     }
 }
 
+/// Bad input of kind `Model`, the error kept (no scenario key: a URDF names elements).
 impl From<ModelError> for crate::error::Error {
     fn from(e: ModelError) -> Self {
-        crate::error::Error::Input(e.to_string())
+        crate::error::Error::invalid(crate::error::InputKind::Model, None, e)
     }
 }

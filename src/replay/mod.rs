@@ -160,6 +160,17 @@ impl Replay {
     /// As [`Self::load`], the trace thinned to about `max_rows` rows (for stills: memory
     /// bounded by the figure, not by the trace).
     pub fn load_at_most(label: &str, dir: &Path, max_rows: usize) -> anyhow::Result<Replay> {
+        Replay::load_with(label, dir, max_rows, &[])
+    }
+
+    /// As [`Self::load_at_most`], the URDF's packages also searched in `package_dirs` (after
+    /// the run's own `robot.package_paths`: the command line's `--package-path`).
+    pub fn load_with(
+        label: &str,
+        dir: &Path,
+        max_rows: usize,
+        package_dirs: &[PathBuf],
+    ) -> anyhow::Result<Replay> {
         let crate::sim::RunStart {
             sc,
             sc_path,
@@ -168,7 +179,7 @@ impl Replay {
             segment_frame,
             X_WT0,
             layout,
-        } = crate::sim::RunStart::of(dir)?;
+        } = crate::sim::RunStart::of_with(dir, package_dirs)?;
         let trace = Trace::read_at_most(&dir.join("trace.csv"), max_rows)?;
         let n_tips = trace.n_tips();
         if n_tips != layout.acting().count() || trace.schema.joints.len() != model.nq() {

@@ -11,9 +11,10 @@ pub struct ScenarioError {
     pub message: String,
 }
 
+/// Bad input of kind `Scenario`, the error kept (its key, today, only in the message).
 impl From<ScenarioError> for crate::error::Error {
     fn from(e: ScenarioError) -> Self {
-        crate::error::Error::Input(e.to_string())
+        crate::error::Error::invalid(crate::error::InputKind::Scenario, None, e)
     }
 }
 
@@ -240,6 +241,7 @@ pub fn apply_sets_as(
     } else {
         out.robot.resolve_package_paths(file);
     }
+    out.robot.extra_package_dirs = sc.robot.extra_package_dirs.clone();
     Ok(out)
 }
 

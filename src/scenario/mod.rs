@@ -215,8 +215,8 @@ pub struct Robot {
     pub sensor_link: String,
     pub segment_link: String,
     /// Directories holding the URDF's `package://NAME/...` packages (NAME a directory in
-    /// one), relative to the scenario file; searched before `--package-path` and
-    /// `ROS_PACKAGE_PATH`.
+    /// one), relative to the scenario file; searched before [`Robot::extra_package_dirs`]
+    /// (`--package-path`) and `ROS_PACKAGE_PATH`.
     #[serde(default, skip_serializing_if = "Vec::is_empty")]
     pub package_paths: Vec<String>,
     /// Links whose URDF `<collision>` elements the plant leaves out (their meshes not read:
@@ -226,6 +226,11 @@ pub struct Robot {
     /// `package_paths` resolved against the file that gave them (set by the loader).
     #[serde(skip)]
     pub package_dirs: Vec<std::path::PathBuf>,
+    /// Package roots from outside the scenario, searched after `package_dirs`: the command
+    /// line's `--package-path`, set by the caller after loading (not read from the file, not
+    /// part of its hash; a run's scenario copy lists them in its `package_paths`).
+    #[serde(skip)]
+    pub extra_package_dirs: Vec<std::path::PathBuf>,
 }
 
 impl Default for Robot {
@@ -240,6 +245,7 @@ impl Default for Robot {
             package_paths: Vec::new(),
             ignore_collisions: Vec::new(),
             package_dirs: Vec::new(),
+            extra_package_dirs: Vec::new(),
         }
     }
 }
@@ -328,8 +334,9 @@ impl Robot {
         self.package_dirs = self.package_paths.iter().map(|p| dir.join(p)).collect();
     }
 
-    /// How the URDF at `urdf` finds its meshes (`package_paths`, each a directory) and which
-    /// links' collisions it leaves out; `file` is the scenario, for the message.
+    /// How the URDF at `urdf` finds its meshes (`package_paths`, each a directory, then
+    /// `extra_package_dirs`) and which links' collisions it leaves out; `file` is the
+    /// scenario, for the message.
     pub fn load_options(&self, file: &Path, urdf: &Path) -> Result<LoadOptions, ScenarioError> {
         for (given, dir) in self.package_paths.iter().zip(&self.package_dirs) {
             if !dir.is_dir() {
@@ -342,7 +349,7 @@ impl Robot {
         }
         let opts = LoadOptions {
             urdf_dir: None,
-            package_dirs: self.package_dirs.clone(),
+            package_dirs: [&self.package_dirs[..], &self.extra_package_dirs].concat(),
             ignore_collisions: self.ignore_collisions.clone(),
         };
         Ok(opts.for_file(urdf))

@@ -1,13 +1,14 @@
 //! What a finished run's directory says about its start (`DIR/scenario.toml`): read by the
 //! replay and the figures, which simulate nothing.
 use crate::dynamics::{kinematics, DynData};
+use crate::error::Error;
 use crate::model::{Iso, RobotModel};
 use crate::scene::Layout;
 use nalgebra::{Rotation3, Translation3, UnitQuaternion};
 use std::path::{Path, PathBuf};
 
 fn input(msg: String) -> anyhow::Error {
-    anyhow::Error::from(crate::error::Error::Input(msg))
+    anyhow::Error::from(Error::Input(msg))
 }
 
 /// A kinematics pose as an isometry.
@@ -34,6 +35,12 @@ pub struct RunStart {
 impl RunStart {
     /// From `DIR/scenario.toml`; every failure is bad input naming the file.
     pub fn of(dir: &Path) -> anyhow::Result<RunStart> {
+        Self::of_with(dir, &[])
+    }
+
+    /// As [`Self::of`], the URDF's packages also searched in `package_dirs` (after the
+    /// copy's own `robot.package_paths`: the command line's `--package-path`).
+    pub fn of_with(dir: &Path, package_dirs: &[PathBuf]) -> anyhow::Result<RunStart> {
         let sc_path = dir.join("scenario.toml");
         if !sc_path.is_file() {
             return Err(input(format!(
@@ -42,14 +49,15 @@ impl RunStart {
                 dir.display()
             )));
         }
-        let sc = crate::scenario::load_scenario(&sc_path, &[]).map_err(|e| input(e.to_string()))?;
+        let mut sc = crate::scenario::load_scenario(&sc_path, &[]).map_err(Error::from)?;
+        sc.robot.extra_package_dirs = package_dirs.to_vec();
         let urdf = crate::sim::setup::resolve_urdf(&sc, &sc_path);
-        let opts = (sc.robot.load_options(&sc_path, &urdf)).map_err(|e| input(e.to_string()))?;
-        let model = RobotModel::from_file_with(&urdf, &opts).map_err(|e| input(e.to_string()))?;
+        let opts = (sc.robot.load_options(&sc_path, &urdf)).map_err(Error::from)?;
+        let model = RobotModel::from_file_with(&urdf, &opts).map_err(Error::from)?;
         let segment_frame = model
             .frame_id(&sc.robot.segment_link)
             .map_err(|e| input(format!("{}: robot.segment_link: {e}", sc_path.display())))?;
-        let setup = |e: crate::sim::SetupError| input(e.to_string());
+        let setup = Error::from;
         let locked = crate::sim::setup::locked_joints(&sc, &model, &urdf).map_err(setup)?;
         let q =
             crate::sim::setup::start_configuration(&sc, &model, &urdf, &locked).map_err(setup)?;

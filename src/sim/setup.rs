@@ -92,9 +92,35 @@ pub enum SetupError {
     Scenario(#[from] crate::scenario::ScenarioError),
 }
 
+impl SetupError {
+    /// The scenario key at fault, where there is one.
+    pub fn key(&self) -> Option<String> {
+        use SetupError as E;
+        Some(match self {
+            E::MissingLink { key, .. } | E::StartNotFinite { key, .. } => format!("robot.{key}"),
+            E::FaultTip { key, .. } => format!("faults.{key}.tips"),
+            E::JointCount { .. }
+            | E::LockedTwice { .. }
+            | E::TaskSingular { .. }
+            | E::UnknownJoint { .. } => "robot.locked_joints".into(),
+            E::ObserverJoints { .. } => "controller.force_source".into(),
+            E::StartLength { .. } | E::StartOutside { .. } => "robot.q_start".into(),
+            E::Unreachable { .. } => "robot.place_at_slot".into(),
+            E::NotRigid { .. } => "robot.sensor_link".into(),
+            E::Model(_) | E::Scenario(_) | E::Overlap { .. } => return None,
+        })
+    }
+}
+
+/// Bad input: a wrapped model or scenario error as its own kind, the others of kind `Setup`
+/// with their key.
 impl From<SetupError> for crate::error::Error {
     fn from(e: SetupError) -> Self {
-        crate::error::Error::Input(e.to_string())
+        match e {
+            SetupError::Model(e) => e.into(),
+            SetupError::Scenario(e) => e.into(),
+            e => crate::error::Error::invalid(crate::error::InputKind::Setup, e.key(), e),
+        }
     }
 }
 

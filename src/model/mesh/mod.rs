@@ -6,7 +6,6 @@ use super::{Collision, ModelError, Shape, UrdfIssue, Visual, VisualGeometry};
 use crate::Real;
 use nalgebra::{Point3, Vector3};
 use std::path::{Path, PathBuf};
-use std::sync::OnceLock;
 
 mod read;
 pub use read::read;
@@ -16,7 +15,8 @@ pub use read::read;
 pub struct LoadOptions {
     /// The URDF file's directory: relative mesh paths start here (None: the working directory).
     pub urdf_dir: Option<PathBuf>,
-    /// Roots searched first for `package://NAME/...` (a scenario's `robot.package_paths`).
+    /// Roots searched first for `package://NAME/...`, in order (a scenario's
+    /// `robot.package_paths`, then the command line's `--package-path`).
     pub package_dirs: Vec<PathBuf>,
     /// Links whose `<collision>` elements are not read (a missing mesh there is no error).
     pub ignore_collisions: Vec<String>,
@@ -90,22 +90,10 @@ pub enum MeshIssue {
     BadScale([Real; 3]),
 }
 
-static CLI_PACKAGE_DIRS: OnceLock<Vec<PathBuf>> = OnceLock::new();
-
-/// The command line's `--package-path` directories, searched after a scenario's own (set
-/// once, by the binary; a library user passes [`LoadOptions::package_dirs`] instead).
-pub fn set_cli_package_dirs(dirs: Vec<PathBuf>) {
-    let _ = CLI_PACKAGE_DIRS.set(dirs);
-}
-
-/// The `--package-path` directories (empty unless the binary set them).
-pub fn cli_package_dirs() -> &'static [PathBuf] {
-    CLI_PACKAGE_DIRS.get().map(Vec::as_slice).unwrap_or(&[])
-}
-
 /// Where `package://NAME` can be: `root/NAME` (or `root` itself when named NAME) for the
-/// given roots, `--package-path` and `ROS_PACKAGE_PATH`, then `prefix/share/NAME` for each
-/// `AMENT_PREFIX_PATH` prefix (ROS 2 installs). Package roots are not crawled recursively.
+/// given roots ([`LoadOptions::package_dirs`]) and `ROS_PACKAGE_PATH`, then
+/// `prefix/share/NAME` for each `AMENT_PREFIX_PATH` prefix (ROS 2 installs). Package roots
+/// are not crawled recursively.
 fn package_candidates(name: &str, opts: &LoadOptions) -> Vec<PathBuf> {
     let env = |var: &str| -> Vec<PathBuf> {
         std::env::var_os(var)
@@ -118,7 +106,6 @@ fn package_candidates(name: &str, opts: &LoadOptions) -> Vec<PathBuf> {
     };
     let mut out = Vec::new();
     let roots = opts.package_dirs.iter().cloned();
-    let roots = roots.chain(cli_package_dirs().iter().cloned());
     for root in roots.chain(env("ROS_PACKAGE_PATH")) {
         if root.file_name().is_some_and(|n| n == name) {
             out.push(root.clone());
