@@ -74,7 +74,7 @@ fn files(dir: &Path, out: &mut Vec<std::path::PathBuf>) {
     }
 }
 
-/// The top-level module a source file belongs to (`src/plant/env.rs` -> `plant`).
+/// The top-level module a source file belongs to (`crates/core/src/plant/env.rs` -> `plant`).
 fn module_of(src: &Path, file: &Path) -> Option<String> {
     let rel = file.strip_prefix(src).ok()?;
     let first = rel

@@ -26,7 +26,7 @@ What each side simulates (the equivalence, stated again in results/bench.md):
   segment link keeps the URDF's 1200 kg inertia), erector's collider a closed triangle mesh
   with 8 facets along each arc.
 - the ring face: one box behind the tilted face (0.05 rad about C.x, first touch after
-  0.25 m of travel, placed by the same construction as src/scene/mod.rs `ring`), on an axial
+  0.25 m of travel, placed by the same construction as crates/core/src/scene/mod.rs `ring`), on an axial
   slide with erector's mount (5 kg, 1e6 N/m, 1e4 N s/m); erector's ring is the compound of
   the eight ring segments' convex hulls on the same mount.
 - the thrust cylinders: the two acting tips as 20 kg balls of radius 0.05 m on axial slides
@@ -61,7 +61,7 @@ URDF = "models/erector.urdf"
 PAPER = "scenarios/paper.toml"
 SWEEP = "scenarios/sweep_misalignment_slot.toml"
 
-# the paper scene (scenarios/paper.toml and the defaults of src/scenario/)
+# the paper scene (scenarios/paper.toml and the defaults of crates/core/src/scenario/)
 R1, R2, PHI, W = 2.35, 2.50, math.radians(44.0), 1.0
 PIECES = 8
 RING_FACE_Y, RING_ROT_X = 0.25, 0.05
@@ -79,13 +79,13 @@ def sh(args):
 
 
 def x_c():
-    """The sector's centre of gravity from the tunnel axis (src/scene/sector.rs)."""
+    """The sector's centre of gravity from the tunnel axis (crates/core/src/scene/sector.rs)."""
     h = PHI / 2
     return 2 / 3 * (R2**3 - R1**3) / (R2**2 - R1**2) * math.sin(h) / h
 
 
 def around(theta):
-    """The direction of angle theta around the tunnel from the crown (src/scene/mod.rs)."""
+    """The direction of angle theta around the tunnel from the crown (crates/core/src/scene/mod.rs)."""
     return np.array([math.sin(theta), 0.0, math.cos(theta)])
 
 
@@ -95,7 +95,7 @@ def quat_axis(axis, angle):
 
 
 def ring_pose():
-    """The ring frame R in W (src/scene/mod.rs `ring`, q0 = 0, no C.z turn or radial
+    """The ring frame R in W (crates/core/src/scene/mod.rs `ring`, q0 = 0, no C.z turn or radial
     offset): turned about C.x through the slot centre on the face, then shifted along W.y so
     that the first leading-face corner to touch has 0.25 m to travel. The segment's start
     pose is the URDF's at q = 0: leading face at y = 0."""

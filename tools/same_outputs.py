@@ -12,7 +12,7 @@ scenario.toml copies, stdout captures, the exit-code list):
 
 * JSON (summary.json, compare.json, batch.json, model inspect --json, ...): byte for byte
   after the value of each key in WALL_KEYS is replaced by a placeholder (the key itself
-  must stay where it is). `wall_s` is the host's wall-clock time of a run (src/sim/run.rs,
+  must stay where it is). `wall_s` is the host's wall-clock time of a run (crates/core/src/sim/run.rs,
   `Instant::elapsed`); a second run of the same binary gives another value. It is the only
   field that differed when the same binary ran the whole list twice (into base/ and new/,
   so the output paths differ too): no timestamps, no host names, and the scenario.toml

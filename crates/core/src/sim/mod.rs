@@ -9,7 +9,7 @@ pub mod run_start;
 pub mod setup;
 mod stages;
 
-pub use controller::{Controller, Diagnostics, Estimate};
+pub use controller::{Controller, Diagnostics, Estimate, Measurements};
 pub use run::Simulation;
 pub use run_start::RunStart;
 pub use setup::{build, Built, SetupError};

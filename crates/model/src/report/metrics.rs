@@ -1,4 +1,4 @@
-//! The run metrics, defined once (as `src/trace/schema.rs` is for the trace's columns): every
+//! The run metrics, defined once (as `crates/model/src/trace/schema.rs` is for the trace's columns): every
 //! metric of [`Summary`] with its name (the `summary.json` key, unit in the name), what it is,
 //! how to read it, and whether it is a `runs.csv` column. `runs.csv`'s metric columns, their
 //! values and a batch's `summary.json` statistics derive from [`TABLE`]; the pass criteria,
