@@ -178,12 +178,13 @@ fn each_sample_strokes(b: erector::sim::Built, mut f: impl FnMut(&[f64], &[f64])
         let tr = r.plant().truth();
         let truth: Vec<f64> = (0..tr.n_tips()).map(|a| tr.stroke(a)).collect();
         let t = r.t();
-        if !r.advance(&mut NoTrace).unwrap() {
-            break;
-        }
+        // what the sensors deliver at this step (taken now if it is a sample)
         let m = r.measurements();
         if (m.t - t).abs() <= 1e-12 {
             f(&truth, &m.strokes); // else no sample at this step
+        }
+        if !r.advance(&mut NoTrace).unwrap() {
+            break;
         }
     }
 }
