@@ -253,7 +253,7 @@ pub fn run(a: BenchArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
             "loop_us_per_sim_ms_engine_with_trace": wt * 1e6 / sim_ms(nt),
             "paper_wall_s_engine": we,
         });
-        println!("{}", serde_json::to_string_pretty(&v)?);
+        outln!("{}", serde_json::to_string_pretty(&v)?);
         return Ok(());
     }
     let cores = std::thread::available_parallelism()
@@ -300,15 +300,17 @@ pub fn run(a: BenchArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
         cores,
     };
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&bench)?);
+        outln!("{}", serde_json::to_string_pretty(&bench)?);
     } else {
         let s = |n: &str, x: &Stat| {
-            println!(
+            outln!(
                 "  {n:28} {:9.3} µs  (p10 {:.3}, p90 {:.3})",
-                x.median_us, x.p10_us, x.p90_us
+                x.median_us,
+                x.p10_us,
+                x.p90_us
             )
         };
-        println!("{}", bench.machine);
+        outln!("{}", bench.machine);
         s("D(q) (CRBA)", &bench.crba);
         s("C q̇ + φ (RNEA)", &bench.bias_rnea);
         s("φ(q)", &bench.gravity);
@@ -319,24 +321,25 @@ pub fn run(a: BenchArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
         s("plant step, engine", &bench.plant_step_engine);
         s("plant step, analytic", &bench.plant_step_analytic);
         s("plant step, arm alone", &bench.plant_step_arm_only);
-        println!(
+        outln!(
             "  full loop: {:.1} µs per simulated ms (engine; {:.1} with the trace), {:.1} (analytic)",
             bench.loop_us_per_sim_ms_engine,
             bench.loop_us_per_sim_ms_engine_with_trace,
             bench.loop_us_per_sim_ms_analytic
         );
-        println!(
+        outln!(
             "  of which inside world.step(): {:.1} (engine, loop/engine {:.2}x), {:.1} (analytic, {:.2}x)",
             bench.engine_us_per_sim_ms_engine,
             bench.loop_over_engine_engine,
             bench.engine_us_per_sim_ms_analytic,
             bench.loop_over_engine_analytic
         );
-        println!(
+        outln!(
             "  paper scenario: {:.2} s wall, real-time factor {:.1}",
-            bench.paper_wall_s_engine, bench.paper_realtime_factor_engine
+            bench.paper_wall_s_engine,
+            bench.paper_realtime_factor_engine
         );
-        println!(
+        outln!(
             "  Monte Carlo: {:.2} runs/s with 1 job, {:.2} with {} ({:.2}x)",
             mc1,
             mcn,

@@ -19,8 +19,11 @@ pub struct CheckArgs {
 /// `package_dirs`: the command line's `--package-path` roots.
 pub fn run(a: CheckArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     let path = &a.input.scenario;
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| Error::Input(format!("{}: cannot read the file: {e}", path.display())))?;
+    let text =
+        std::fs::read_to_string(path).map_err(|e| match crate::error::environment_failure(&e) {
+            Some(os) => crate::error::read_failed(path, os),
+            None => Error::Input(format!("{}: cannot read the file: {e}", path.display())),
+        })?;
     // a sweep file: its `param` or a key only sweeps have (a sweep without parameters is
     // then refused as one, not read as a scenario inheriting its base)
     if batch::sweep::is_sweep_text(&text) {
@@ -30,7 +33,7 @@ pub fn run(a: CheckArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
             sim::build(&j.scenario, &urdf)
                 .map_err(|e| Error::Input(format!("{}: point {}: {e}", path.display(), j.index)))?;
         }
-        println!(
+        outln!(
             "{}: ok, sweep '{}', {} points x {} runs over {}",
             path.display(),
             sw.name,
@@ -43,7 +46,7 @@ pub fn run(a: CheckArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     let (sc, urdf) = a.input.load(None, None, package_dirs)?;
     let b = sim::build(&sc, &urdf)?;
     let layout = b.plant.truth().layout().clone();
-    println!(
+    outln!(
         "{}: ok, scenario '{}', {} contact, {} acting cylinders of {}, URDF {}, locked joints [{}]",
         path.display(),
         sc.name,

@@ -180,9 +180,9 @@ pub fn run(a: CompareArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
         super::replay::write_recording(&out, &out.join("replay.rrd"), 1, quiet, package_dirs)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(&j)?);
+        outln!("{}", serde_json::to_string_pretty(&j)?);
     } else if !a.quiet {
-        println!(
+        outln!(
             "{}: engine {} / analytic {}; ring contact {} vs {}, C.y force RMS difference {:.2} N, ring impulse {:.1} vs {:.1} N s; wrote {}/compare.json",
             sc.name,
             super::verdict_word(se.pass),

@@ -206,7 +206,7 @@ pub fn run(a: MergeArgs) -> anyhow::Result<()> {
     let lines: Vec<(usize, String)> = rows.iter().flat_map(|r| r.1.clone()).collect();
     let n = lines.len();
     let summary = store.finish(lines, expected)?;
-    println!(
+    outln!(
         "merged {n} runs from {} shards into {}",
         shards.len(),
         a.out.display()

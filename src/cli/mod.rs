@@ -1,7 +1,16 @@
 //! Command-line interface: one small module a command, each `pub fn run(args, package_dirs)
 //! -> Result<()>` (`package_dirs`: the global `--package-path`, checked, passed down to what
 //! loads a robot); the options several commands share are declared once in [`args`]. Only
-//! `main` turns errors into exit codes ([`crate::error`]).
+//! `main` turns errors into exit codes ([`crate::error`]). Standard output is written
+//! through `outln!` ([`out`]), never `println!`: a closed pipe stops quietly.
+
+/// `println!` through [`out::line`]: a closed stdout is a quiet stop (exit 141), not a panic.
+macro_rules! outln {
+    ($($t:tt)*) => {
+        $crate::cli::out::line(format_args!($($t)*))
+    };
+}
+
 pub mod args;
 pub mod batch_run;
 pub mod bench;
@@ -10,6 +19,7 @@ pub mod compare;
 pub mod merge;
 pub mod model;
 pub mod montecarlo;
+pub mod out;
 pub mod replay;
 pub mod ring;
 pub mod run;
@@ -109,7 +119,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
                 let input = |e: anyhow::Error| Error::Input(format!("{e:#}"));
                 e.downcast::<Error>().unwrap_or_else(input)
             })?;
-            println!(
+            outln!(
                 "wrote {} in {} (.svg and .png)",
                 figs.join(", "),
                 dir.display()

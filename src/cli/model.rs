@@ -144,7 +144,7 @@ pub fn run(cmd: ModelCmd, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
                 let t: usize = meshes.iter().sum();
                 format!(", {} collision meshes ({t} triangles)", meshes.len())
             };
-            println!(
+            outln!(
                 "{}: ok, robot '{}', {} movable joints ({}), {} links{read}",
                 urdf.display(),
                 m.name,
@@ -222,7 +222,7 @@ pub fn run(cmd: ModelCmd, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
                 condition_number: condition_number(&j),
             };
             if a.json {
-                println!("{}", serde_json::to_string_pretty(&out)?);
+                outln!("{}", serde_json::to_string_pretty(&out)?);
             } else {
                 print_text(&out);
             }
@@ -238,34 +238,34 @@ fn print_text(o: &Inspect) {
             .collect::<Vec<_>>()
             .join(" ")
     };
-    println!("joints: {}", o.joint_names.join(", "));
-    println!("units:  {}", o.units.join(", "));
-    println!("q (rad or m):      {}", v(&o.q));
-    println!("qd (rad/s or m/s): {}", v(&o.qd));
-    println!("mass matrix D(q) (kg m^2 between revolute joints, kg m mixed, kg prismatic):");
+    outln!("joints: {}", o.joint_names.join(", "));
+    outln!("units:  {}", o.units.join(", "));
+    outln!("q (rad or m):      {}", v(&o.q));
+    outln!("qd (rad/s or m/s): {}", v(&o.qd));
+    outln!("mass matrix D(q) (kg m^2 between revolute joints, kg m mixed, kg prismatic):");
     for r in &o.mass_matrix {
-        println!("  {}", v(r));
+        outln!("  {}", v(r));
     }
-    println!("efforts below: N m (revolute) or N (prismatic)");
-    println!("coriolis C(q,qd)qd: {}", v(&o.coriolis));
-    println!("gravity phi(q):     {}", v(&o.gravity));
-    println!("friction Fv qd:     {}", v(&o.friction));
-    println!(
+    outln!("efforts below: N m (revolute) or N (prismatic)");
+    outln!("coriolis C(q,qd)qd: {}", v(&o.coriolis));
+    outln!("gravity phi(q):     {}", v(&o.gravity));
+    outln!("friction Fv qd:     {}", v(&o.friction));
+    outln!(
         "jacobian of '{}' (rows vx vy vz (m/s), wx wy wz (rad/s) per unit qd, in W):",
         o.frame
     );
     for r in &o.jacobian {
-        println!("  {}", v(r));
+        outln!("  {}", v(r));
     }
-    println!("jdot_qdot (m/s^2, rad/s^2): {}", v(&o.jdot_qdot));
-    println!(
+    outln!("jdot_qdot (m/s^2, rad/s^2): {}", v(&o.jdot_qdot));
+    outln!(
         "pose of '{}' in W: position (m) {}",
         o.frame,
         v(&o.segment_pose.position)
     );
-    println!("rotation matrix R_W (columns: the frame's axes in W):");
+    outln!("rotation matrix R_W (columns: the frame's axes in W):");
     for r in &o.segment_pose.rotation {
-        println!("  {}", v(r));
+        outln!("  {}", v(r));
     }
-    println!("condition number (6x6 block): {:.3}", o.condition_number);
+    outln!("condition number (6x6 block): {:.3}", o.condition_number);
 }

@@ -113,9 +113,9 @@ pub fn run(a: MonteCarloArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
         crate::figures::batch_figures(&out)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(summary)?);
+        outln!("{}", serde_json::to_string_pretty(summary)?);
     } else if !a.quiet {
-        println!(
+        outln!(
             "{} Monte Carlo: {} runs (shard {}/{}), {} stable, {} passed; wrote {}/runs.csv and summary.json",
             sc.name,
             done.present,
@@ -126,7 +126,7 @@ pub fn run(a: MonteCarloArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
             out.display()
         );
         for f in super::batch_run::failing_counts(summary) {
-            println!("  failed: {f} runs");
+            outln!("  failed: {f} runs");
         }
     }
     done.status(&out)

@@ -72,7 +72,7 @@ pub fn write_recording(
         let bytes = replay::rerun::write(&runs, out, every)?;
         let n = runs.iter().map(|r| r.trace.len()).max().unwrap_or(0);
         if !quiet {
-            println!(
+            outln!(
                 "wrote {} ({:.1} MB: {}, {} samples; open it with `rerun {}`)",
                 out.display(),
                 bytes as f64 / 1e6,
@@ -102,7 +102,7 @@ pub fn run(a: ReplayArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
         for r in &runs {
             let files = crate::replay::stills::write_stills(r, outdir, many)?;
             let names: Vec<String> = files.iter().map(|f| f.display().to_string()).collect();
-            println!("wrote {}", names.join(", "));
+            outln!("wrote {}", names.join(", "));
         }
     }
     if want_rrd {

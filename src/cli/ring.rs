@@ -138,7 +138,7 @@ fn verdict(s: &RingSummary) -> anyhow::Result<()> {
 
 fn print_summary(s: &RingSummary, out: &Path) {
     let q = &s.quality;
-    println!(
+    outln!(
         "{} (seed {}): {} — {} of {} segments placed",
         s.scenario,
         s.seed,
@@ -146,7 +146,7 @@ fn print_summary(s: &RingSummary, out: &Path) {
         s.segments_placed,
         s.segments_planned
     );
-    println!(
+    outln!(
         "  radial step at the joints max {:.2} mm (tolerance {}), against the ring behind {:.2} mm ({}), joint gaps {} mm, ovality {}",
         q.radial_step_max_mm,
         s.tolerances.radial_step_mm,
@@ -156,7 +156,7 @@ fn print_summary(s: &RingSummary, out: &Path) {
         q.ovality_permille.map_or("-".into(), |v| format!("{v:.2} ‰"))
     );
     if let Some(c) = s.ring_cycle_s {
-        println!(
+        outln!(
             "  cycle {:.1} s a segment, {:.1} min the ring against {:.1} min to bore one ring width; longest phase: {}",
             s.cycle_mean_s.unwrap_or(0.0),
             c / 60.0,
@@ -165,9 +165,9 @@ fn print_summary(s: &RingSummary, out: &Path) {
         );
     }
     for f in &s.failures {
-        println!("  failed: {f}");
+        outln!("  failed: {f}");
     }
-    println!(
+    outln!(
         "  wrote {}/ring.csv, joints.csv, summary.json, ring.svg",
         out.display()
     );
@@ -265,7 +265,7 @@ fn montecarlo(
     });
     crate::output::write_json(&out.join("summary.json"), &summary)?;
     if !a.quiet {
-        println!(
+        outln!(
             "{}: {passed} of {n} rings pass ({built} built); wrote {}/rings.csv and summary.json",
             sc.name,
             out.display()

@@ -86,7 +86,7 @@ pub fn run(a: RunArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
         super::replay::write_recording(&out, &out.join("replay.rrd"), 1, quiet, package_dirs)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(s)?);
+        outln!("{}", serde_json::to_string_pretty(s)?);
     } else if !a.quiet {
         print_summary(s, &out);
     }
@@ -122,47 +122,49 @@ pub fn opt(v: Option<f64>, unit: &str) -> String {
 }
 
 pub fn print_summary(s: &crate::report::Summary, out: &Path) {
-    println!(
+    outln!(
         "{} ({} contact, seed {}): {}",
         s.scenario,
         s.contact,
         s.seed,
         super::verdict_word(s.pass)
     );
-    println!(
+    outln!(
         "  tips touch at {}, ring contact at {}",
         opt(s.t_cylinder_contact_s, "s"),
         opt(s.t_ring_contact_s, "s")
     );
-    println!(
+    outln!(
         "  C.y force: mean {} (std {}), final {}",
         opt(s.force_y_mean_n, "N"),
         opt(s.force_y_std_n, "N"),
         opt(s.force_y_final_n, "N")
     );
-    println!(
+    outln!(
         "  torque about C.x: peak {}, mean while turning flush {} (flush at {})",
         opt(s.torque_x_peak_nm, "N m"),
         opt(s.torque_x_align_mean_nm, "N m"),
         opt(s.t_aligned_s, "s")
     );
-    println!(
+    outln!(
         "  final face angle {:.5} rad, face gap {:.5} m, in-plane error {:.4} m",
-        s.face_angle_final_rad, s.face_gap_final_m, s.inplane_error_final_m
+        s.face_angle_final_rad,
+        s.face_gap_final_m,
+        s.inplane_error_final_m
     );
-    println!(
+    outln!(
         "  force tracking: RMS error in the push {}, in the hold {} (largest {})",
         opt(s.force_y_push_rms_error_n, "N"),
         opt(s.force_y_hold_rms_error_n, "N"),
         opt(s.force_y_hold_max_error_n, "N")
     );
     if let Some(r) = &s.stop_reason {
-        println!("  stopped: {r}");
+        outln!("  stopped: {r}");
     }
     for f in criteria::failing(&s.criteria) {
-        println!("  failed: {f}");
+        outln!("  failed: {f}");
     }
-    println!(
+    outln!(
         "  {} steps in {:.2} s; wrote {}/trace.csv and summary.json",
         s.steps,
         s.wall_s,

@@ -98,9 +98,9 @@ pub fn run(a: SweepArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
         crate::figures::sweep_figures(&out)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(summary)?);
+        outln!("{}", serde_json::to_string_pretty(summary)?);
     } else if !a.quiet {
-        println!(
+        outln!(
             "{} sweep: {} points x {} runs ({} in shard {}/{}), {} stable, {} passed; wrote {}/runs.csv and summary.json",
             sw.name,
             pts.points.len(),
@@ -113,7 +113,7 @@ pub fn run(a: SweepArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
             out.display()
         );
         for f in super::batch_run::failing_counts(summary) {
-            println!("  failed: {f} runs");
+            outln!("  failed: {f} runs");
         }
     }
     // exit 1 when a point failed, as every command: the runs are all written, and a script

@@ -163,6 +163,36 @@ pub fn exit_code(e: &anyhow::Error) -> u8 {
     exit::INTERNAL
 }
 
+/// The OS error of a failed read of an input file when it is the environment's failure,
+/// not the input's (issue 31): too many open files, an I/O error, no memory (exit 74, with
+/// the path and the action); `None` when it is the input's (the file is missing, not
+/// readable by this user, a directory, not UTF-8: exit 2, as the loader words it).
+pub fn environment_failure(e: &std::io::Error) -> Option<i32> {
+    use std::io::ErrorKind as K;
+    let input = matches!(
+        e.kind(),
+        K::NotFound
+            | K::PermissionDenied
+            | K::InvalidData
+            | K::InvalidInput
+            | K::UnexpectedEof
+            | K::IsADirectory
+            | K::NotADirectory
+    );
+    e.raw_os_error().filter(|_| !input)
+}
+
+/// A read of `path` that failed with the OS error `os` for an environment reason
+/// ([`environment_failure`]): exit 74, `PATH: reading the file: Too many open files (os
+/// error 24)`.
+pub fn read_failed(path: impl Into<PathBuf>, os: i32) -> Error {
+    Error::io(
+        path,
+        "reading the file",
+        std::io::Error::from_raw_os_error(os),
+    )
+}
+
 /// Attaches a path and an action to an I/O result: `fs::write(p, s).at(p, "writing")?`.
 pub trait IoContext<T> {
     fn at(self, path: &Path, action: &str) -> Result<T>;

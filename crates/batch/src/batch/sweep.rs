@@ -69,12 +69,19 @@ pub struct Param {
 pub struct SweepError {
     pub file: PathBuf,
     pub message: String,
+    /// The OS error when reading the file failed for an environment reason
+    /// (`error::environment_failure`): an I/O failure, exit 74.
+    pub read_failed: Option<i32>,
 }
 
-/// Bad input of kind `Sweep`, the error kept.
+/// Bad input of kind `Sweep`, the error kept; a file the OS failed to read (too many open
+/// files) is an I/O failure naming it.
 impl From<SweepError> for Error {
     fn from(e: SweepError) -> Self {
-        Error::invalid(crate::error::InputKind::Sweep, None, e)
+        match e.read_failed {
+            Some(os) => crate::error::read_failed(e.file, os),
+            None => Error::invalid(crate::error::InputKind::Sweep, None, e),
+        }
     }
 }
 
@@ -89,9 +96,12 @@ pub fn load_sweep(path: &Path) -> Result<SweepFile, SweepError> {
     let e = |m: String| SweepError {
         file: path.into(),
         message: m,
+        read_failed: None,
     };
-    let text =
-        std::fs::read_to_string(path).map_err(|x| e(format!("cannot read the file: {x}")))?;
+    let text = std::fs::read_to_string(path).map_err(|x| SweepError {
+        read_failed: crate::error::environment_failure(&x),
+        ..e(format!("cannot read the file: {x}"))
+    })?;
     if !text
         .parse::<toml::Table>()
         .is_ok_and(|t| t.contains_key("param"))

@@ -62,10 +62,8 @@ fn with_base(
     let dir = file.parent().unwrap_or(Path::new("."));
     let base_file = dir.join(&base);
     let base_text = std::fs::read_to_string(&base_file).map_err(|e| {
-        err(
-            file,
-            format!("base = {base:?}: cannot read {}: {e}", base_file.display()),
-        )
+        let m = format!("base = {base:?}: cannot read {}: {e}", base_file.display());
+        super::load::read_err(file, &base_file, &e, m)
     })?;
     let key = canonical(&base_file);
     if chain.contains(&key) {

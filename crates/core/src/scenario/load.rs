@@ -9,12 +9,19 @@ use std::path::{Path, PathBuf};
 pub struct ScenarioError {
     pub file: PathBuf,
     pub message: String,
+    /// The file (this one or its base) and the OS error, when reading it failed for an
+    /// environment reason (`error::environment_failure`): an I/O failure, exit 74.
+    pub read_failed: Option<(PathBuf, i32)>,
 }
 
-/// Bad input of kind `Scenario`, the error kept (its key, today, only in the message).
+/// Bad input of kind `Scenario`, the error kept (its key, today, only in the message); a
+/// file the OS failed to read (too many open files) is an I/O failure naming it.
 impl From<ScenarioError> for crate::error::Error {
     fn from(e: ScenarioError) -> Self {
-        crate::error::Error::invalid(crate::error::InputKind::Scenario, None, e)
+        match e.read_failed {
+            Some((f, os)) => crate::error::read_failed(f, os),
+            None => crate::error::Error::invalid(crate::error::InputKind::Scenario, None, e),
+        }
     }
 }
 
@@ -22,6 +29,21 @@ pub(super) fn err(file: &Path, message: impl Into<String>) -> ScenarioError {
     ScenarioError {
         file: file.into(),
         message: message.into(),
+        read_failed: None,
+    }
+}
+
+/// `err(file, message)` for a failed read of `read`, kept as an I/O failure when it is the
+/// environment's.
+pub(super) fn read_err(
+    file: &Path,
+    read: &Path,
+    e: &std::io::Error,
+    message: String,
+) -> ScenarioError {
+    ScenarioError {
+        read_failed: crate::error::environment_failure(e).map(|os| (read.to_path_buf(), os)),
+        ..err(file, message)
     }
 }
 
@@ -140,7 +162,7 @@ pub fn load(
 /// Reads a scenario file and applies `key.path=value` overrides.
 pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioError> {
     let text = std::fs::read_to_string(path)
-        .map_err(|e| err(path, format!("cannot read the file: {e}")))?;
+        .map_err(|e| read_err(path, path, &e, format!("cannot read the file: {e}")))?;
     let mut sc: Scenario = match super::inherit::merged_table(&text, path)? {
         None => toml::from_str(&text).map_err(|e| toml_error(&text, path, &e))?,
         Some(t) => toml::Value::Table(t)

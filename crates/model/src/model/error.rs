@@ -6,6 +6,10 @@ use std::path::PathBuf;
 pub enum UrdfIssue {
     #[error("cannot read the file: {0}")]
     Unreadable(String),
+    /// The read failed for an environment reason (the OS error: too many open files, an I/O
+    /// error): an I/O failure (exit 74), not bad input.
+    #[error("reading the file: {}", std::io::Error::from_raw_os_error(*.0))]
+    ReadFailed(i32),
     #[error("invalid URDF/XML: {0}")]
     Parse(String),
     #[error("the robot has no links")]
@@ -95,9 +99,20 @@ impl ModelError {
     }
 }
 
-/// Bad input of kind `Model`, the error kept (no scenario key: a URDF names elements).
+/// Bad input of kind `Model`, the error kept (no scenario key: a URDF names elements); a
+/// URDF or mesh the OS failed to read (too many open files, an I/O error) is an I/O
+/// failure (exit 74) naming the file.
 impl From<ModelError> for crate::error::Error {
     fn from(e: ModelError) -> Self {
-        crate::error::Error::invalid(crate::error::InputKind::Model, None, e)
+        match (&e.issue, &e.file) {
+            (UrdfIssue::ReadFailed(os), Some(f)) => crate::error::read_failed(f, *os),
+            (UrdfIssue::Mesh { issue, .. }, _) => match **issue {
+                super::MeshIssue::ReadFailed { ref path, os } => {
+                    crate::error::read_failed(path, os)
+                }
+                _ => crate::error::Error::invalid(crate::error::InputKind::Model, None, e),
+            },
+            _ => crate::error::Error::invalid(crate::error::InputKind::Model, None, e),
+        }
     }
 }

@@ -74,6 +74,9 @@ pub enum MeshIssue {
     Scheme(String),
     #[error("cannot read {path}: {why} (a scenario can leave this link's collisions out: robot.ignore_collisions)")]
     Missing { path: PathBuf, why: String },
+    /// The OS failed to read it for an environment reason: an I/O failure (exit 74).
+    #[error("{}: reading the file: {}", path.display(), std::io::Error::from_raw_os_error(*os))]
+    ReadFailed { path: PathBuf, os: i32 },
     #[error("unsupported mesh format '{0}': convert it to STL or OBJ (read: .stl, .obj)")]
     Unsupported(String),
     #[error("{path}: not a valid {format} file: {why}")]

@@ -1,0 +1,101 @@
+//! Issue 31's classes 3, 4, 7 and 8 through the CLI (results/reliability.md §7): a closed
+//! stdout, OS resource errors, journal and merge rows, non-finite numbers in readers,
+//! unbounded counts.
+mod common;
+use common::*;
+use std::process::{Command, Stdio};
+
+/// The binary with `args`, its stdout a pipe whose reader is closed before it writes.
+fn closed_stdout(args: &[&str]) -> (Option<i32>, String) {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_erector"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    drop(c.stdout.take()); // `| head -c 0`: the reader is gone
+    let o = c.wait_with_output().unwrap();
+    (o.status.code(), stderr(&o))
+}
+
+#[test]
+fn a_closed_stdout_is_a_quiet_stop_not_a_panic() {
+    let d = fresh_tmp("issue31", "pipe");
+    let out = d.join("run");
+    let (code, err) = closed_stdout(&[
+        "run",
+        "scenarios/paper.toml",
+        "--set",
+        "sim.t_end_s=0.05",
+        "--json",
+        "--quiet",
+        "--out",
+        s(&out),
+    ]);
+    assert_eq!(code, Some(141), "{err}");
+    assert!(!err.contains("panicked"), "{err}");
+    assert_eq!(err, "", "a quiet stop prints nothing");
+    // the result was written before the output: it is whole
+    assert!(out.join("summary.json").is_file());
+    let (code, err) = closed_stdout(&["check", "scenarios/paper.toml"]);
+    assert_eq!((code, err.as_str()), (Some(141), ""));
+    let (code, err) = closed_stdout(&["model", "check", "models/erector.urdf"]);
+    assert_eq!((code, err.as_str()), (Some(141), ""));
+}
+
+/// `ulimit -n 5`: the second worker cannot open the URDF. Too many open files is the
+/// environment's failure (74, the path and the action), not bad input (2).
+#[test]
+fn too_many_open_files_is_an_io_failure_naming_the_file() {
+    let d = fresh_tmp("issue31", "emfile");
+    let b = env!("CARGO_BIN_EXE_erector");
+    let o = Command::new("sh")
+        .arg("-c")
+        .arg(format!(
+            "ulimit -n 5; exec {b} montecarlo scenarios/paper.toml --runs 2 --jobs 2 \
+             --set sim.t_end_s=0.05 --quiet --out {}",
+            d.display()
+        ))
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .output()
+        .unwrap();
+    let e = stderr(&o);
+    if e.contains("Too many open files") {
+        assert_eq!(o.status.code(), Some(74), "{e}");
+        assert!(e.contains("erector.urdf: reading the file"), "{e}");
+    } else {
+        // a machine where 5 descriptors suffice: nothing to classify
+        assert!(matches!(o.status.code(), Some(0) | Some(1)), "{e}");
+    }
+}
+
+/// The classification itself, whatever the machine's limits: the input's failures are 2,
+/// the environment's 74.
+#[test]
+fn read_failures_are_classified_by_their_io_error_kind() {
+    use erector::error::{environment_failure, exit, read_failed};
+    use std::io::Error as E;
+    for os in [24, 23, 28, 5, 12] {
+        // EMFILE, ENFILE, ENOSPC, EIO, ENOMEM
+        assert_eq!(environment_failure(&E::from_raw_os_error(os)), Some(os));
+    }
+    for os in [2, 13, 21, 20] {
+        // ENOENT, EACCES, EISDIR, ENOTDIR
+        assert_eq!(environment_failure(&E::from_raw_os_error(os)), None);
+    }
+    let utf8 = E::new(
+        std::io::ErrorKind::InvalidData,
+        "stream did not contain valid UTF-8",
+    );
+    assert_eq!(environment_failure(&utf8), None);
+    let e = read_failed("m.urdf", 24);
+    assert_eq!(e.exit_code(), exit::IO);
+    assert_eq!(
+        e.to_string(),
+        "m.urdf: reading the file: Too many open files (os error 24)"
+    );
+    let m = erector::model::ModelError::new(erector::model::UrdfIssue::ReadFailed(24))
+        .in_file("m.urdf");
+    assert_eq!(erector::error::Error::from(m).exit_code(), exit::IO);
+}
