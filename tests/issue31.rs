@@ -99,3 +99,48 @@ fn read_failures_are_classified_by_their_io_error_kind() {
         .in_file("m.urdf");
     assert_eq!(erector::error::Error::from(m).exit_code(), exit::IO);
 }
+
+/// Class 3: counts with a stated finite range, refused before any work (and any thread).
+#[test]
+fn counts_out_of_their_stated_range_are_refused_before_any_work() {
+    let d = fresh_tmp("issue31", "counts");
+    let out = d.join("mc");
+    let t0 = std::time::Instant::now();
+    let mc = |extra: &[&str]| {
+        let mut a = vec!["montecarlo", "scenarios/paper.toml", "--out", s(&out)];
+        a.extend_from_slice(extra);
+        erector(&a)
+    };
+    refused(
+        &mc(&["--runs", "2", "--jobs", "100000"]),
+        &["--jobs 100000: must be at most 1024 worker threads"],
+    );
+    refused(
+        &mc(&["--runs", "18446744073709551615"]),
+        &["--runs 18446744073709551615: must be in 1..=100000"],
+    );
+    let sw = erector(&[
+        "sweep",
+        "scenarios/sweep_variants.toml",
+        "--jobs",
+        "100000",
+        "--out",
+        s(&out),
+    ]);
+    refused(&sw, &["--jobs 100000: must be at most 1024"]);
+    let ring = |extra: &[&str]| {
+        let mut a = vec!["ring", "scenarios/ring.toml", "--out", s(&out)];
+        a.extend_from_slice(extra);
+        erector(&a)
+    };
+    refused(
+        &ring(&["--runs", "2", "--jobs", "100000"]),
+        &["--jobs 100000"],
+    );
+    refused(
+        &ring(&["--runs", "18446744073709551615"]),
+        &["must be in 1..=100000"],
+    );
+    assert!(!out.exists(), "nothing is created for a refused count");
+    assert!(t0.elapsed().as_secs() < 20, "{:?}", t0.elapsed());
+}

@@ -224,6 +224,36 @@ pub fn verdict_word(pass: bool) -> String {
     }
 }
 
+/// The most worker threads `--jobs` takes (issue 31): far above any machine's useful
+/// parallelism for CPU-bound runs, and quick to spawn (thousands of threads take
+/// minutes). Checked before anything is read or any thread is spawned.
+pub const MAX_JOBS: usize = 1024;
+
+/// The most runs `--runs` takes (a Monte Carlo's runs, a ring Monte Carlo's rings): each
+/// job holds its scenario, so a count must fit in memory; larger studies are sharded
+/// batches merged (`--shard`, `merge`).
+pub const MAX_RUNS: usize = 100_000;
+
+/// `--jobs` within 1..=[`MAX_JOBS`] (0, as before, means one thread); exit 2 naming the flag.
+pub fn check_jobs(j: Option<usize>) -> Result<(), Error> {
+    match j {
+        Some(n) if n > MAX_JOBS => Err(Error::Input(format!(
+            "--jobs {n}: must be at most {MAX_JOBS} worker threads"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// `--runs` within 1..=[`MAX_RUNS`] (0 is refused by each command in its own words).
+pub fn check_runs(n: usize) -> Result<(), Error> {
+    if n > MAX_RUNS {
+        return Err(Error::Input(format!(
+            "--runs {n}: must be in 1..={MAX_RUNS} (shard a larger study: --shard I/K, then merge)"
+        )));
+    }
+    Ok(())
+}
+
 /// Worker threads: `--jobs`, else every core.
 pub fn jobs(j: Option<usize>) -> usize {
     j.unwrap_or_else(|| {

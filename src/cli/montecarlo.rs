@@ -67,6 +67,8 @@ pub struct MonteCarloArgs {
 
 /// `package_dirs`: the command line's `--package-path` roots.
 pub fn run(a: MonteCarloArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
+    super::check_runs(a.runs)?;
+    super::check_jobs(a.jobs)?;
     if a.runs == 0 {
         return Err(Error::Input("--runs 0: a Monte Carlo needs at least one run".into()).into());
     }

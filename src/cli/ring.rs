@@ -66,6 +66,12 @@ fn load(a: &RingArgs, package_dirs: &[PathBuf]) -> anyhow::Result<(Scenario, Pat
 
 /// `package_dirs`: the command line's `--package-path` roots.
 pub fn run(a: RingArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
+    // the counts before anything is read, cleared or spawned
+    if a.runs == Some(0) {
+        return Err(Error::Input("--runs 0: a Monte Carlo needs at least one ring".into()).into());
+    }
+    super::check_runs(a.runs.unwrap_or(1))?;
+    super::check_jobs(Some(a.jobs))?;
     let (sc, urdf) = load(&a, package_dirs)?;
     super::signals::stop();
     let out = a.out.dir(&sc.name);
@@ -94,9 +100,6 @@ pub fn run(a: RingArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
         }
     }
     match a.runs {
-        Some(0) => {
-            Err(Error::Input("--runs 0: a Monte Carlo needs at least one ring".into()).into())
-        }
         Some(n) => montecarlo(&a, &sc, &urdf, &out, n),
         None => single(&a, &sc, &urdf, &out),
     }

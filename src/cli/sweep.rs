@@ -50,6 +50,7 @@ pub struct SweepArgs {
 
 /// `package_dirs`: the command line's `--package-path` roots.
 pub fn run(a: SweepArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
+    super::check_jobs(a.jobs)?;
     let (sw, pts, urdf, mut all) = batch::sweep::jobs(&a.sweep, &a.set.sets)?;
     super::search_also(&mut all, package_dirs);
     // validate the geometry of every point before spending cores
