@@ -144,3 +144,84 @@ fn counts_out_of_their_stated_range_are_refused_before_any_work() {
     assert!(!out.exists(), "nothing is created for a refused count");
     assert!(t0.elapsed().as_secs() < 20, "{:?}", t0.elapsed());
 }
+
+/// The binary with `args`, killed (and the test failed) if it takes over `secs`.
+fn within(secs: u64, args: &[&str]) -> std::process::Output {
+    let mut c = Command::new(env!("CARGO_BIN_EXE_erector"))
+        .args(args)
+        .current_dir(env!("CARGO_MANIFEST_DIR"))
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let t0 = std::time::Instant::now();
+    while c.try_wait().unwrap().is_none() {
+        if t0.elapsed().as_secs() > secs {
+            c.kill().unwrap();
+            panic!("erector {args:?} still running after {secs} s");
+        }
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    c.wait_with_output().unwrap()
+}
+
+/// Sets `runs.csv`'s row `row` (1-based after the header), column `name`, to `value`.
+fn set_csv_cell(p: &std::path::Path, row: usize, name: &str, value: &str) {
+    set_trace_cell(p, row, name, value);
+}
+
+/// Class 4: one `inf` in a sweep's parameter column or a trace's time looped for ever in
+/// plotters' tick search; the readers refuse it (one line, file, row, column, exit 2).
+#[test]
+fn an_infinite_value_in_a_reader_is_refused_not_a_hang() {
+    let d = fresh_tmp("issue31", "inf");
+    std::fs::create_dir_all(&d).unwrap();
+    let root = env!("CARGO_MANIFEST_DIR");
+    let sw = d.join("sw.toml");
+    std::fs::write(
+        &sw,
+        format!(
+            "name = \"tiny\"\nbase = \"{root}/scenarios/paper.toml\"\nseed = 1\n\
+             runs_per_point = 1\nset = [\"sim.t_end_s=0.05\"]\n\n[[param]]\n\
+             key = \"ring.rot_x_rad\"\nvalues = [0.0, 0.05]\n"
+        ),
+    )
+    .unwrap();
+    let out = d.join("sweep");
+    let o = erector(&["sweep", s(&sw), "--out", s(&out), "--quiet", "--jobs", "1"]);
+    assert!(
+        matches!(o.status.code(), Some(0) | Some(1)),
+        "{}",
+        stderr(&o)
+    );
+    set_csv_cell(&out.join("runs.csv"), 2, "ring.rot_x_rad", "inf");
+    let o = within(60, &["plot", s(&out)]);
+    refused(
+        &o,
+        &["runs.csv: line 3: column ring.rot_x_rad: 'inf' is not a finite number"],
+    );
+    let run = d.join("run");
+    let o = erector(&[
+        "run",
+        "scenarios/paper.toml",
+        "--set",
+        "sim.t_end_s=0.05",
+        "--quiet",
+        "--out",
+        s(&run),
+    ]);
+    assert!(
+        matches!(o.status.code(), Some(0) | Some(1)),
+        "{}",
+        stderr(&o)
+    );
+    let trace = run.join("trace.csv");
+    let rows = std::fs::read_to_string(&trace).unwrap().lines().count() - 1;
+    set_trace_cell(&trace, rows, "t_s", "inf");
+    let o = within(60, &["plot", s(&run)]);
+    let line = format!(
+        "trace.csv: line {}: column t_s: 'inf' is not a finite number",
+        rows + 1
+    );
+    refused(&o, &[&line]);
+}

@@ -76,15 +76,25 @@ pub fn read_runs(p: &Path, keys: &[String]) -> anyhow::Result<Vec<Run>> {
         if f.len() != header.len() {
             anyhow::bail!("{}: line {}: {} fields", p.display(), k + 2, f.len());
         }
-        let num = |s: &str| {
-            s.parse::<f64>().map_err(|_| {
-                anyhow::anyhow!("{}: line {}: '{s}' is not a number", p.display(), k + 2)
-            })
+        let num = |i: usize| {
+            let s = f[i];
+            match s.parse::<f64>() {
+                Ok(v) if v.is_finite() => Ok(v),
+                // a parameter's value is a sweep file's, finite: an inf is an edited table
+                Ok(_) => Err(anyhow::anyhow!(
+                    "{}: line {}: column {}: '{s}' is not a finite number",
+                    p.display(),
+                    k + 2,
+                    header[i]
+                )),
+                Err(_) => Err(anyhow::anyhow!(
+                    "{}: line {}: '{s}' is not a number",
+                    p.display(),
+                    k + 2
+                )),
+            }
         };
-        let values = idx
-            .iter()
-            .map(|&i| num(f[i]))
-            .collect::<anyhow::Result<_>>()?;
+        let values = idx.iter().map(|&i| num(i)).collect::<anyhow::Result<_>>()?;
         runs.push(Run {
             values,
             pass: f[ip] == "true",
@@ -183,7 +193,7 @@ where
         .margin_right(24)
         .x_label_area_size(42)
         .y_label_area_size(72)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .build_cartesian_2d(super::plot::axis(x0, x1), super::plot::axis(y0, y1))
         .map_err(er)?;
     let y_desc = b.map_or("run".to_string(), |b| keys[b].clone());
     chart

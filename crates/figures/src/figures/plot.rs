@@ -64,6 +64,30 @@ pub fn tick_label(v: f64, span: f64) -> String {
     }
 }
 
+/// The largest magnitude an axis end takes: beyond it a range's width overflows to inf.
+const AXIS_MAX: f64 = 1e300;
+
+/// An axis range plotters' tick search (`key_points`) finishes on, whatever it is given
+/// (issue 31: an infinite range loops there for ever): non-finite ends are dropped (both:
+/// 0..1), ends clamped to ±1e300, ends swapped into order, and a range narrower than 1e-14
+/// of its magnitude (a tick step still tens of float spacings) widened to
+/// that about its middle. Every range a finite figure had is returned unchanged.
+pub fn axis(lo: f64, hi: f64) -> std::ops::Range<f64> {
+    let (lo, hi) = match (lo.is_finite(), hi.is_finite()) {
+        (true, true) => (lo.min(hi), lo.max(hi)),
+        (true, false) => (lo, lo),
+        (false, true) => (hi, hi),
+        (false, false) => (0.0, 1.0),
+    };
+    let (lo, hi) = (lo.clamp(-AXIS_MAX, AXIS_MAX), hi.clamp(-AXIS_MAX, AXIS_MAX));
+    let min_width = lo.abs().max(hi.abs()) * 1e-14;
+    if hi - lo >= min_width {
+        return lo..hi;
+    }
+    let mid = lo * 0.5 + hi * 0.5;
+    (mid - min_width)..(mid + min_width)
+}
+
 fn bounds(panel: &Panel) -> ((f64, f64), (f64, f64)) {
     let mut x = (f64::INFINITY, f64::NEG_INFINITY);
     let mut y = (f64::INFINITY, f64::NEG_INFINITY);
@@ -99,7 +123,7 @@ where
         .margin_right(36)
         .x_label_area_size(40)
         .y_label_area_size(80)
-        .build_cartesian_2d(x0..x1, y0..y1)
+        .build_cartesian_2d(axis(x0, x1), axis(y0, y1))
         .map_err(er)?;
     let (xs, ys) = (x1 - x0, y1 - y0);
     chart
@@ -214,5 +238,53 @@ pub fn series(
         name: name.into(),
         points,
         faint: false,
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::axis;
+    use plotters::coord::ranged1d::Ranged;
+    use plotters::coord::types::RangedCoordf64;
+
+    /// Issue 31: plotters' ticks on any range `axis` makes finish (each in a thread with a
+    /// deadline: a loop fails the test instead of hanging it).
+    #[test]
+    fn ticks_finish_on_any_range() {
+        let (inf, nan) = (f64::INFINITY, f64::NAN);
+        let cases = [
+            (0.0, inf),
+            (-inf, inf),
+            (nan, 1.0),
+            (nan, nan),
+            (0.0, 0.0),
+            (5.0, 5.0),
+            (1e300, 1e300),
+            (-1e300, 1e300),
+            (0.0, 1e300),
+            (-f64::MAX, f64::MAX),
+            (1e300, 1e300 + 1e285),
+            (3.0, 1.0),
+            (0.0, 1e-300),
+            (0.0, 0.05),
+            (5000.0, 5000.0 + 1e-10),
+        ];
+        for (lo, hi) in cases {
+            let r = axis(lo, hi);
+            assert!(r.start.is_finite() && r.end.is_finite() && r.start <= r.end);
+            let (tx, rx) = std::sync::mpsc::channel();
+            std::thread::spawn(move || {
+                let n = RangedCoordf64::from(r).key_points(10).len();
+                let _ = tx.send(n);
+            });
+            let n = rx.recv_timeout(std::time::Duration::from_secs(5));
+            assert!(n.is_ok_and(|n| n <= 11), "ticks of {lo}..{hi}: {n:?}");
+        }
+        // a finite figure's range is kept as it was
+        assert_eq!(axis(0.0, 0.05), 0.0..0.05);
+        assert_eq!(
+            axis(4999.999999999, 5000.000000001),
+            4999.999999999..5000.000000001
+        );
     }
 }

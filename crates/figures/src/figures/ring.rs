@@ -75,7 +75,10 @@ where
         .margin(15)
         .x_label_area_size(40)
         .y_label_area_size(55)
-        .build_cartesian_2d(0.0..n as f64, bottom.min(-tol.radial_step_mm * 1.15)..top)?;
+        .build_cartesian_2d(
+            super::plot::axis(0.0, n as f64),
+            super::plot::axis(bottom.min(-tol.radial_step_mm * 1.15), top),
+        )?;
     c.configure_mesh()
         .x_desc("joint (slots either side; K: the key's)")
         .y_desc("mm")
@@ -166,7 +169,10 @@ where
         .margin(15)
         .x_label_area_size(40)
         .y_label_area_size(80)
-        .build_cartesian_2d(0.0..t_end * 1.05, 0.0..m as f64)?;
+        .build_cartesian_2d(
+            super::plot::axis(0.0, t_end * 1.05),
+            super::plot::axis(0.0, m as f64),
+        )?;
     t.configure_mesh()
         .x_desc("ring time (min)")
         .disable_y_mesh()

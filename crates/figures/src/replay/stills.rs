@@ -10,7 +10,7 @@
 use super::draw2d::*;
 use super::{Mesh, Replay, Snapshot};
 use crate::error::IoContext;
-use crate::figures::plot::{read_columns, tick_label, PALETTE};
+use crate::figures::plot::{axis, read_columns, tick_label, PALETTE};
 use crate::figures::slot::{slot_angle_deg, slot_name};
 use crate::Real;
 use nalgebra::Vector3;
@@ -239,7 +239,7 @@ where
             .margin_right(24)
             .x_label_area_size(30)
             .y_label_area_size(60)
-            .build_cartesian_2d(0.0..t1, (lo - pad)..(hi + pad))
+            .build_cartesian_2d(axis(0.0, t1), axis(lo - pad, hi + pad))
             .map_err(err)?;
         chart
             .configure_mesh()

@@ -118,6 +118,17 @@ impl TraceReader {
             ));
         }
         let t = row[self.cols.t];
+        if !t.is_finite() {
+            // time is finite in every row a run writes: an inf or NaN is a damaged trace
+            return Err(bad(
+                &self.path,
+                format!(
+                    "line {n}: column {}: '{}' is not a finite number",
+                    self.header[self.cols.t],
+                    line.split(',').nth(self.cols.t).unwrap_or_default()
+                ),
+            ));
+        }
         if !(t > self.last_t) {
             return Err(bad(
                 &self.path,
