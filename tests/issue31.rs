@@ -5,17 +5,17 @@ mod common;
 use common::*;
 use std::process::{Command, Stdio};
 
-/// The binary with `args`, its stdout a pipe whose reader is closed before it writes.
+/// The binary with `args`, its stdout a pipe whose reader was closed before it started.
 fn closed_stdout(args: &[&str]) -> (Option<i32>, String) {
-    let mut c = Command::new(env!("CARGO_BIN_EXE_erector"))
+    let (reader, writer) = std::io::pipe().unwrap();
+    drop(reader); // `| head -c 0`: the reader is gone
+    let o = Command::new(env!("CARGO_BIN_EXE_erector"))
         .args(args)
         .current_dir(env!("CARGO_MANIFEST_DIR"))
-        .stdout(Stdio::piped())
+        .stdout(writer)
         .stderr(Stdio::piped())
-        .spawn()
+        .output()
         .unwrap();
-    drop(c.stdout.take()); // `| head -c 0`: the reader is gone
-    let o = c.wait_with_output().unwrap();
     (o.status.code(), stderr(&o))
 }
 
@@ -224,4 +224,151 @@ fn an_infinite_value_in_a_reader_is_refused_not_a_hang() {
         rows + 1
     );
     refused(&o, &[&line]);
+}
+
+/// A batch directory of 3 short Monte Carlo runs, finished; its `runs.csv` lines.
+fn small_batch(out: &std::path::Path) -> Vec<String> {
+    let o = erector(&[
+        "montecarlo",
+        "scenarios/paper.toml",
+        "--runs",
+        "3",
+        "--jobs",
+        "1",
+        "--set",
+        "sim.t_end_s=0.05",
+        "--quiet",
+        "--out",
+        s(out),
+    ]);
+    assert!(
+        matches!(o.status.code(), Some(0) | Some(1)),
+        "{}",
+        stderr(&o)
+    );
+    let text = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    text.lines().map(String::from).collect()
+}
+
+/// `runs.csv` without its last run, and `row` in the journal with a valid checksum, as a
+/// batch killed after its third run leaves them (with one row changed).
+fn journal_with(out: &std::path::Path, lines: &[String], row: &str) {
+    std::fs::write(out.join("runs.csv"), lines[..3].join("\n") + "\n").unwrap();
+    let sum = erector::scenario::fnv64(row);
+    let j = format!("# {}\n{row},{sum:016x}\n", lines[0]);
+    std::fs::write(out.join("runs.journal"), j).unwrap();
+    let _ = std::fs::remove_file(out.join("summary.json"));
+}
+
+/// Class 8: a journal row with a valid checksum is still checked against the batch: its
+/// index, its field count, its seed (recomputed from the batch's seed and the index).
+#[test]
+fn journal_rows_out_of_the_batch_are_refused() {
+    let d = fresh_tmp("issue31", "journal");
+    let out = d.join("mc");
+    let lines = small_batch(&out);
+    let resume = || {
+        erector(&[
+            "montecarlo",
+            "scenarios/paper.toml",
+            "--runs",
+            "3",
+            "--jobs",
+            "1",
+            "--set",
+            "sim.t_end_s=0.05",
+            "--quiet",
+            "--resume",
+            "--out",
+            s(&out),
+        ])
+    };
+    let last = &lines[3];
+    let (_, rest) = last.split_once(',').unwrap();
+    journal_with(&out, &lines, &format!("99,{rest}"));
+    refused(
+        &resume(),
+        &["runs.journal: the row of run 99: run 99 is not a run of this batch (3 runs here)"],
+    );
+    let five: Vec<&str> = last.split(',').take(5).collect();
+    journal_with(&out, &lines, &five.join(","));
+    refused(
+        &resume(),
+        &["runs.journal", "5 fields where the header has"],
+    );
+    let (seed, tail) = rest.split_once(',').unwrap();
+    journal_with(&out, &lines, &format!("2,12345,{tail}"));
+    let want = format!("column seed: 12345 where run 2's seed is {seed}");
+    refused(&resume(), &["runs.journal: the row of run 2", &want]);
+    // the same in a kept runs.csv row
+    let mut edited = lines.clone();
+    let (_, r1) = edited[2].split_once(',').unwrap();
+    let (_, t1) = r1.split_once(',').unwrap();
+    edited[2] = format!("1,777,{t1}");
+    std::fs::write(out.join("runs.csv"), edited[..3].join("\n") + "\n").unwrap();
+    std::fs::remove_file(out.join("runs.journal")).unwrap();
+    refused(
+        &resume(),
+        &["runs.csv: line 3: column seed: 777 where run 1's seed"],
+    );
+    // the untouched batch still resumes
+    std::fs::write(out.join("runs.csv"), lines[..3].join("\n") + "\n").unwrap();
+    let o = resume();
+    assert!(
+        matches!(o.status.code(), Some(0) | Some(1)),
+        "{}",
+        stderr(&o)
+    );
+    let now = std::fs::read_to_string(out.join("runs.csv")).unwrap();
+    assert_eq!(now, lines.join("\n") + "\n");
+}
+
+/// Class 8: `merge` recomputes what a shard's row claims: the seed from the batch's seed
+/// and the index, `pass` against the failed criteria.
+#[test]
+fn merge_refuses_hand_edited_shard_rows() {
+    let d = fresh_tmp("issue31", "merge");
+    let shard = |k: &str| {
+        let out = d.join(format!("s{}", &k[..1]));
+        let o = erector(&[
+            "montecarlo",
+            "scenarios/paper.toml",
+            "--runs",
+            "4",
+            "--jobs",
+            "1",
+            "--shard",
+            k,
+            "--set",
+            "sim.t_end_s=0.05",
+            "--quiet",
+            "--out",
+            s(&out),
+        ]);
+        assert!(
+            matches!(o.status.code(), Some(0) | Some(1)),
+            "{}",
+            stderr(&o)
+        );
+        out
+    };
+    let (s0, s1) = (shard("0/2"), shard("1/2"));
+    let csv = s1.join("runs.csv");
+    let good = std::fs::read_to_string(&csv).unwrap();
+    let merge = || erector(&["merge", s(&s0), s(&s1), "--out", s(&d.join("m")), "--force"]);
+    set_csv_cell(&csv, 2, "seed", "42");
+    refused(
+        &merge(),
+        &["s1/runs.csv: line 3: column seed: 42 where run 3 of a batch seeded"],
+    );
+    std::fs::write(&csv, &good).unwrap();
+    // 0.05 s runs fail their criteria: marked pass by hand
+    set_csv_cell(&csv, 1, "pass", "true");
+    refused(
+        &merge(),
+        &["s1/runs.csv: line 2: pass is true but failed lists"],
+    );
+    std::fs::write(&csv, &good).unwrap();
+    let o = merge();
+    assert_eq!(o.status.code(), Some(1), "{}", stderr(&o));
 }

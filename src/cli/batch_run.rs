@@ -30,7 +30,9 @@ pub struct Done {
 /// Runs the jobs not already in `out` (with `resume`), each finished run recorded as it
 /// ends; after a signal the runs that finished are kept and the error says how to resume.
 pub fn run(b: BatchRun) -> anyhow::Result<Done> {
+    let n_fields = b.header.split(',').count();
     let (store, kept) = BatchDir::open(b.out, &b.meta, b.header, b.resume, b.force)?;
+    check_kept(b.out, &kept, &b.list, n_fields)?;
     let expected = b.list.len();
     let todo: Vec<Job> = b
         .list
@@ -152,4 +154,49 @@ pub fn failing_counts(summary: &serde_json::Value) -> Vec<String> {
                 .collect()
         })
         .unwrap_or_default()
+}
+
+/// A kept row (a journal's, or a stopped batch's `runs.csv`) is trusted only as far as it
+/// can be checked (issue 31): a run of this batch (or shard), as many fields as the header,
+/// the seed that run has (recomputed from the batch's seed and the index). A checksum
+/// proves a row was written whole, not that it is this batch's: a row that fails is refused
+/// (exit 2) naming the file and the row, and is not counted as a finished run.
+fn check_kept(
+    out: &Path,
+    kept: &[(usize, String)],
+    list: &[Job],
+    n_fields: usize,
+) -> Result<(), Error> {
+    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap_or_default();
+    for (i, row) in kept {
+        let file = match csv.lines().position(|l| l == row) {
+            Some(k) => format!("{}: line {}", out.join("runs.csv").display(), k + 1),
+            None => format!("{}: the row of run {i}", out.join("runs.journal").display()),
+        };
+        let refuse = |why: String| {
+            Error::Input(format!(
+                "{file}: {why}; remove the row, then --resume runs it again"
+            ))
+        };
+        let f: Vec<&str> = row.split(',').collect();
+        if f.len() != n_fields {
+            return Err(refuse(format!(
+                "{} fields where the header has {n_fields}",
+                f.len()
+            )));
+        }
+        let Some(job) = list.iter().find(|j| j.index == *i) else {
+            return Err(refuse(format!(
+                "run {i} is not a run of this batch ({} runs here)",
+                list.len()
+            )));
+        };
+        if f[1] != job.scenario.seed.to_string() {
+            return Err(refuse(format!(
+                "column seed: {} where run {i}'s seed is {}",
+                f[1], job.scenario.seed
+            )));
+        }
+    }
+    Ok(())
 }

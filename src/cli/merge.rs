@@ -74,6 +74,7 @@ fn read_shard(d: &Path) -> anyhow::Result<Shard> {
                     p.display()
                 )));
             }
+            check_rows(&p, &meta, &text)?;
             let want = batch::shard_indices(runs as usize, (shard as usize, of as usize)).len();
             if rows.len() == want {
                 Ok((header, rows))
@@ -94,6 +95,46 @@ fn read_shard(d: &Path) -> anyhow::Result<Shard> {
         of: of as usize,
         rows,
     })
+}
+
+/// What a shard's row claims is checked where it can be recomputed (issue 31): a Monte
+/// Carlo run's seed from the batch's seed and the index (`pass` against the `failed`
+/// criteria is `parse_runs_csv`'s). A hand-edited row is refused naming the file, the line
+/// and the column.
+fn check_rows(p: &Path, meta: &serde_json::Value, text: &str) -> anyhow::Result<()> {
+    let mut lines = text.lines();
+    let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
+    let col = |n: &str| header.iter().position(|h| *h == n);
+    let Some(cs) = col("seed") else {
+        return Ok(()); // no seed column: nothing here to recompute
+    };
+    let batch_seed = meta["seed"]
+        .as_u64()
+        .filter(|_| meta["kind"] == "montecarlo");
+    for (k, l) in lines.enumerate() {
+        let f: Vec<&str> = l.split(',').collect();
+        let at = |c: &str, why: String| {
+            input(format!(
+                "{}: line {}: column {c}: {why}",
+                p.display(),
+                k + 2
+            ))
+        };
+        let index: usize = f[0].parse().unwrap_or_default();
+        if let Some(seed) = batch_seed {
+            let want = batch::run_seed(seed, index);
+            if f[cs] != want.to_string() {
+                return Err(at(
+                    "seed",
+                    format!(
+                        "{} where run {index} of a batch seeded {seed} has {want}",
+                        f[cs]
+                    ),
+                ));
+            }
+        }
+    }
+    Ok(())
 }
 
 /// A list of shards in words: "shard 1/4" or "shards 1/4, 3/4".
