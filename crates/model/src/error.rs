@@ -8,6 +8,7 @@
 //! | 70 | an internal error (a bug: please report it) |
 //! | 74 | an I/O or environment failure: the path and what was being done |
 //! | 130, 143, 129 | stopped by SIGINT (Ctrl-C), SIGTERM, SIGHUP; what finished is kept |
+//! | 141 | standard output closed (128 + SIGPIPE): a quiet stop (`cli::out`) |
 //!
 //! Loading returns these as values (Drake's user-input tier); invariants are `assert!`.
 use std::path::{Path, PathBuf};
