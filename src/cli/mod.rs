@@ -1,7 +1,16 @@
 //! Command-line interface: one small module a command, each `pub fn run(args, package_dirs)
 //! -> Result<()>` (`package_dirs`: the global `--package-path`, checked, passed down to what
 //! loads a robot); the options several commands share are declared once in [`args`]. Only
-//! `main` turns errors into exit codes ([`crate::error`]).
+//! `main` turns errors into exit codes ([`crate::error`]). Standard output is written
+//! through `outln!` ([`out`]), never `println!`: a closed pipe stops quietly.
+
+/// `println!` through [`out::line`]: a closed stdout is a quiet stop (exit 141), not a panic.
+macro_rules! outln {
+    ($($t:tt)*) => {
+        $crate::cli::out::line(format_args!($($t)*))
+    };
+}
+
 pub mod args;
 pub mod batch_run;
 pub mod bench;
@@ -10,6 +19,7 @@ pub mod compare;
 pub mod merge;
 pub mod model;
 pub mod montecarlo;
+pub mod out;
 pub mod replay;
 pub mod ring;
 pub mod run;
@@ -109,7 +119,7 @@ pub fn run(cli: Cli) -> anyhow::Result<()> {
                 let input = |e: anyhow::Error| Error::Input(format!("{e:#}"));
                 e.downcast::<Error>().unwrap_or_else(input)
             })?;
-            println!(
+            outln!(
                 "wrote {} in {} (.svg and .png)",
                 figs.join(", "),
                 dir.display()
@@ -212,6 +222,36 @@ pub fn verdict_word(pass: bool) -> String {
     } else {
         w.into()
     }
+}
+
+/// The most worker threads `--jobs` takes (issue 31): far above any machine's useful
+/// parallelism for CPU-bound runs, and quick to spawn (thousands of threads take
+/// minutes). Checked before anything is read or any thread is spawned.
+pub const MAX_JOBS: usize = 1024;
+
+/// The most runs `--runs` takes (a Monte Carlo's runs, a ring Monte Carlo's rings): each
+/// job holds its scenario, so a count must fit in memory; larger studies are sharded
+/// batches merged (`--shard`, `merge`).
+pub const MAX_RUNS: usize = 100_000;
+
+/// `--jobs` within 1..=[`MAX_JOBS`] (0, as before, means one thread); exit 2 naming the flag.
+pub fn check_jobs(j: Option<usize>) -> Result<(), Error> {
+    match j {
+        Some(n) if n > MAX_JOBS => Err(Error::Input(format!(
+            "--jobs {n}: must be at most {MAX_JOBS} worker threads"
+        ))),
+        _ => Ok(()),
+    }
+}
+
+/// `--runs` within 1..=[`MAX_RUNS`] (0 is refused by each command in its own words).
+pub fn check_runs(n: usize) -> Result<(), Error> {
+    if n > MAX_RUNS {
+        return Err(Error::Input(format!(
+            "--runs {n}: must be in 1..={MAX_RUNS} (shard a larger study: --shard I/K, then merge)"
+        )));
+    }
+    Ok(())
 }
 
 /// Worker threads: `--jobs`, else every core.

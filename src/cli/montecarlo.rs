@@ -67,6 +67,8 @@ pub struct MonteCarloArgs {
 
 /// `package_dirs`: the command line's `--package-path` roots.
 pub fn run(a: MonteCarloArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
+    super::check_runs(a.runs)?;
+    super::check_jobs(a.jobs)?;
     if a.runs == 0 {
         return Err(Error::Input("--runs 0: a Monte Carlo needs at least one run".into()).into());
     }
@@ -113,9 +115,9 @@ pub fn run(a: MonteCarloArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
         crate::figures::batch_figures(&out)?;
     }
     if a.json {
-        println!("{}", serde_json::to_string_pretty(summary)?);
+        outln!("{}", serde_json::to_string_pretty(summary)?);
     } else if !a.quiet {
-        println!(
+        outln!(
             "{} Monte Carlo: {} runs (shard {}/{}), {} stable, {} passed; wrote {}/runs.csv and summary.json",
             sc.name,
             done.present,
@@ -126,7 +128,7 @@ pub fn run(a: MonteCarloArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
             out.display()
         );
         for f in super::batch_run::failing_counts(summary) {
-            println!("  failed: {f} runs");
+            outln!("  failed: {f} runs");
         }
     }
     done.status(&out)
