@@ -26,7 +26,7 @@ pub const LAYERS: &[&[&str]] = &[
     &["sim"],
     &["control"],
     &["batch", "replay", "figures", "ring"],
-    &["cli"],
+    &["cli", "python"],
 ];
 
 /// The workspace's crates, bottom first, and the modules each holds.
@@ -45,4 +45,6 @@ pub const CRATES: &[(&str, &[&str])] = &[
     ("erector-ring", &["ring"]),
     ("erector-figures", &["figures", "replay"]),
     ("erector", &["cli"]),
+    // the Python package's extension (a workspace member outside the default members)
+    ("erector-python", &["python"]),
 ];

@@ -9,20 +9,44 @@ use std::path::{Path, PathBuf};
 pub struct ScenarioError {
     pub file: PathBuf,
     pub message: String,
+    /// The scenario key the message names (`robot.q_start`), when it names one.
+    pub key: Option<String>,
 }
 
-/// Bad input of kind `Scenario`, the error kept (its key, today, only in the message).
+/// Bad input of kind `Scenario`, the error kept with its key.
 impl From<ScenarioError> for crate::error::Error {
     fn from(e: ScenarioError) -> Self {
-        crate::error::Error::invalid(crate::error::InputKind::Scenario, None, e)
+        let key = e.key.clone();
+        crate::error::Error::invalid(crate::error::InputKind::Scenario, key, e)
     }
 }
 
 pub(super) fn err(file: &Path, message: impl Into<String>) -> ScenarioError {
+    let message = message.into();
     ScenarioError {
         file: file.into(),
-        message: message.into(),
+        key: key_in(&message),
+        message,
     }
+}
+
+/// The scenario key a message names, by the forms the messages take: `KEY = VALUE: ..`,
+/// `--set KEY: ..`, `--set KEY=VALUE: ..` (or a sweep's `param`), `line L, column C: KEY:
+/// ..`; a key is dotted lowercase words. None for a message naming no key.
+pub fn key_in(message: &str) -> Option<String> {
+    let mut m = message;
+    if m.starts_with("line ") {
+        m = m.split_once(": ")?.1;
+    }
+    if let Some((label, rest)) = m.split_once(' ') {
+        if label == "--set" || label == "param" {
+            m = rest;
+        }
+    }
+    let end = m.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))?;
+    let (key, after) = m.split_at(end);
+    let named = [": ", " = ", "="].iter().any(|s| after.starts_with(s));
+    (named && key.starts_with(|c: char| c.is_ascii_lowercase())).then(|| key.to_string())
 }
 
 /// 1-based line and column of a byte offset.

@@ -30,6 +30,8 @@ pub struct Simulation {
     steps: usize,
     /// Whether this sample's measurements are taken (they are, eagerly, after each step).
     sensed: Option<crate::model::Iso>,
+    /// Whether the controller has updated at this sample ([`Simulation::controller_efforts`]).
+    controlled: bool,
     stop: Option<String>,
     interrupted: bool,
     /// Whether `advance` has said stop (the end time's sample recorded, or a stop).
@@ -51,6 +53,7 @@ impl Simulation {
             step: 0,
             steps: 0,
             sensed: None,
+            controlled: false,
             stop: None,
             interrupted: false,
             ended: false,
@@ -116,9 +119,13 @@ impl Simulation {
         let sample = step % self.every == 0;
         if sample {
             let x_ws = self.sense();
-            self.lp.control();
+            if !self.controlled {
+                self.lp.update_controller();
+            }
+            self.lp.apply_external();
             self.lp.record(t, &x_ws, trace)?;
             self.sensed = None;
+            self.controlled = false;
         }
         if step == self.n_steps {
             return Ok(false);
@@ -184,6 +191,23 @@ impl Simulation {
         &self.lp.meas
     }
 
+    /// The controller's efforts at the current controller sample, before the sample is
+    /// stepped: the controller updates now (once a sample; the coming step uses this update,
+    /// its telemetry and estimate, and does not update it again), so that stepping with
+    /// exactly these efforts (`advance_period(Some(..))`) runs as the controller alone would.
+    /// None without a controller, once the run has ended, or between samples.
+    pub fn controller_efforts(&mut self) -> Option<&[Real]> {
+        if self.lp.ctrl.is_none() || self.done() || self.step % self.every != 0 {
+            return None;
+        }
+        if !self.controlled {
+            self.sense();
+            self.lp.update_controller();
+            self.controlled = true;
+        }
+        Some(&self.lp.tau)
+    }
+
     /// Sets the efforts of every joint (model order) for the coming samples, in place of the
     /// controller's, until [`Simulation::clear_efforts`].
     pub fn set_efforts(&mut self, tau: &[Real]) {
@@ -202,6 +226,7 @@ impl Simulation {
     /// the plant's state. The trace's controller group is the first controller's.
     pub fn set_controller(&mut self, controller: Option<Box<dyn Controller>>) {
         self.lp.ctrl = controller;
+        self.controlled = false;
     }
 
     /// The joint efforts commanded at the last sample (every joint).

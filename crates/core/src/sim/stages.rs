@@ -108,13 +108,18 @@ impl Loop {
         x_ws
     }
 
-    /// Control: one controller update; its efforts become the command, unless efforts were
-    /// set from outside for this sample (those are held, as a zero-order hold).
-    pub(super) fn control(&mut self) {
+    /// Control, first half: one controller update (if there is a controller); its efforts
+    /// become the command.
+    pub(super) fn update_controller(&mut self) {
         if let Some(c) = &mut self.ctrl {
             c.update(&self.meas, &mut self.tau);
             c.telemetry(&mut self.telemetry);
         }
+    }
+
+    /// Control, second half: efforts set from outside for this sample replace the
+    /// controller's (those are held, as a zero-order hold).
+    pub(super) fn apply_external(&mut self) {
         if let Some(ext) = &self.external {
             self.tau.copy_from_slice(ext);
         }

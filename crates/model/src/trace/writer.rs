@@ -2,6 +2,7 @@
 //! each row's numbers into a chunk of rows; a writer thread formats and writes the chunks
 //! (issue 22: the formatting and the writes were 0.4 of a traced run's loop). Chunks go
 //! round between the two threads, made once: no allocation per row on either side.
+use super::memory::mode_code;
 use super::schema::{Mode, Record, Schema};
 use crate::error::{Error, IoContext, Result};
 use crate::Real;
@@ -53,14 +54,6 @@ struct State {
 
 fn lock(s: &Shared) -> MutexGuard<'_, State> {
     s.state.lock().unwrap_or_else(|e| e.into_inner())
-}
-
-fn mode_code(m: Mode) -> Real {
-    match m {
-        Mode::Free => 0.0,
-        Mode::Tips => 1.0,
-        Mode::Ring => 2.0,
-    }
 }
 
 fn mode_str(code: Real) -> &'static str {
