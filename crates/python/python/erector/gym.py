@@ -88,6 +88,8 @@ class PlacementEnv(gymnasium.Env):
         super().reset(seed=seed)
         controller = "builtin" if self.action_mode == "residual" else None
         self.sim = Simulation(self.scenario, controller=controller, trace=False)
+        self._steps, self._ring_met = 0, False
+        self._check_every = max(1, round(0.1 / (self.sim.period * self.periods)))
         return self._observe()
 
     def step(self, action):
@@ -103,11 +105,17 @@ class PlacementEnv(gymnasium.Env):
                         + np.hypot(tr["inplane_radial_m"], tr["inplane_tangential_m"]) / 0.01)
         obs, info = self._observe()
         terminated = truncated = False
-        if sim.done:
+        self._steps += 1
+        # the ring lost is the summary's verdict (0.1 s under 1 N after flush): read every
+        # 0.1 s of simulated time once the ring carries force (a summary costs ~250 us)
+        watch = tr["ring_force_n"] > 1.0 or self._ring_met
+        self._ring_met = watch
+        if sim.done or (watch and self._steps % self._check_every == 0):
             s = sim.summary()
-            info["summary"] = s
             lost = s.get("t_ring_lost_s") is not None
             terminated = (not s["stable"]) or lost
-            truncated = not terminated
-            reward += 10.0 if s["pass"] else (-10.0 if terminated else 0.0)
+            truncated = sim.done and not terminated
+            if terminated or truncated:
+                info["summary"] = s
+                reward += 10.0 if s["pass"] else (-10.0 if terminated else 0.0)
         return obs, float(reward), terminated, truncated, info

@@ -28,8 +28,8 @@ pub fn read_vector(
         }
         if arr.shape() != [n] {
             return Err(PyValueError::new_err(format!(
-                "{what} must have shape ({n},) (one value per joint), got {:?}",
-                arr.shape()
+                "{what} must have shape ({n},) (one value per joint), got {}",
+                shape(arr.shape())
             )));
         }
         let f = arr.cast::<PyArray1<f64>>()?.readonly();
@@ -61,6 +61,20 @@ pub fn read_vector(
         )));
     }
     Ok(())
+}
+
+/// A shape as Python writes it: `(6,)`, `(7, 1)`.
+fn shape(s: &[usize]) -> String {
+    match s {
+        [n] => format!("({n},)"),
+        _ => format!(
+            "({})",
+            s.iter()
+                .map(|n| n.to_string())
+                .collect::<Vec<_>>()
+                .join(", ")
+        ),
+    }
 }
 
 /// A vector as a new numpy array.
