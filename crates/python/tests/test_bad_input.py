@@ -97,3 +97,30 @@ def test_bad_values_name_their_key():
     assert e.value.key is None and "cannot read the file" in str(e.value)
     with pytest.raises(ValueError, match="at least one run"):
         erector.montecarlo(erector.load(PAPER, set={"sim.t_end_s": 0.01}), runs=0)
+
+
+def test_ctrl_c_stops_a_batch_with_keyboard_interrupt():
+    """The GIL is released while a batch runs, and Ctrl-C still stops it (KeyboardInterrupt
+    once the runs in flight have stopped at their next sample)."""
+    import signal
+    import sys
+    import time
+
+    code = (
+        "import signal, time, erector\n"
+        "signal.signal(signal.SIGINT, signal.default_int_handler)\n"
+        f"sc = erector.load({str(PAPER)!r})\n"
+        "print('ready', flush=True)\n"
+        "t = time.time()\n"
+        "try:\n"
+        "    erector.montecarlo(sc, runs=16, jobs=2)\n"
+        "    print('finished')\n"
+        "except KeyboardInterrupt:\n"
+        "    print('interrupted', round(time.time() - t, 2))\n"
+    )
+    p = subprocess.Popen([sys.executable, "-c", code], stdout=subprocess.PIPE, text=True)
+    assert p.stdout.readline().strip() == "ready"
+    time.sleep(0.5)
+    p.send_signal(signal.SIGINT)
+    out, _ = p.communicate(timeout=60)
+    assert p.returncode == 0 and out.startswith("interrupted"), out

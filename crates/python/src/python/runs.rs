@@ -8,6 +8,36 @@ use crate::{batch, output, sim};
 use pyo3::prelude::*;
 use std::path::PathBuf;
 
+/// Runs `f` on a thread of its own without the GIL, polling Python's signals every 5 ms: a
+/// Ctrl-C raises `stop` (which `f`'s runs honour at their next sample) and, once `f` has
+/// returned, is raised as the `KeyboardInterrupt`. A panic in `f` is a `SimulationError`.
+fn interruptible<T: Send>(
+    py: Python<'_>,
+    stop: &sim::StopFlag,
+    f: impl FnOnce() -> T + Send,
+) -> PyResult<T> {
+    std::thread::scope(|s| {
+        let h = s.spawn(f);
+        let mut pending: Option<PyErr> = None;
+        while !h.is_finished() {
+            py.detach(|| std::thread::sleep(std::time::Duration::from_millis(5)));
+            if pending.is_none() {
+                if let Err(e) = py.check_signals() {
+                    stop.raise(2);
+                    pending = Some(e);
+                }
+            }
+        }
+        let out = h
+            .join()
+            .map_err(|_| super::SimulationError::new_err("the run panicked (a bug)"))?;
+        match pending {
+            Some(e) => Err(e),
+            None => Ok(out),
+        }
+    })
+}
+
 /// A summary as a Python dict (through its JSON, the keys of `summary.json`).
 pub fn summary_dict<'py>(py: Python<'py>, s: &Summary) -> PyResult<Bound<'py, PyAny>> {
     let text = serde_json::to_string(s)
@@ -32,9 +62,10 @@ fn run_one(
     urdf: &std::path::Path,
     out: Option<&std::path::Path>,
     force: bool,
+    stop: &sim::StopFlag,
 ) -> crate::error::Result<(Summary, MemoryTrace)> {
     let built = sim::build(sc, urdf)?;
-    let simulation = crate::control::simulation(built);
+    let simulation = crate::control::simulation(built).with_stop(stop.clone());
     let schema = simulation.trace_schema();
     let mut mem = MemoryTrace::new(&schema);
     let Some(dir) = out else {
@@ -62,9 +93,11 @@ pub fn run_table<'py>(
     force: bool,
 ) -> PyResult<(Bound<'py, PyAny>, Vec<String>, Bound<'py, PyAny>)> {
     let (sc, urdf) = (&scenario.sc, &scenario.urdf);
-    let (s, mem) = py
-        .detach(|| run_one(sc, urdf, out.as_deref(), force))
-        .map_err(|e| py_err(py, &e))?;
+    let stop = sim::StopFlag::default();
+    let (s, mem) = interruptible(py, &stop, || {
+        run_one(sc, urdf, out.as_deref(), force, &stop)
+    })?
+    .map_err(|e| py_err(py, &e))?;
     let a = super::arrays::table(py, mem.data(), mem.header().len())?;
     Ok((summary_dict(py, &s)?, mem.header().to_vec(), a.into_any()))
 }
@@ -92,12 +125,11 @@ pub fn montecarlo_table<'py>(
     let indices: Vec<usize> = (0..runs).collect();
     let list = batch::montecarlo_jobs(&scenario.sc, seed, &indices);
     let urdf = &scenario.urdf;
-    let rows = py
-        .detach(|| {
-            let stop = sim::StopFlag::default();
-            batch::run_jobs(&list, urdf, jobs, None, &stop, &|_| Ok(()))
-        })
-        .map_err(|e| py_anyhow(py, &e))?;
+    let stop = sim::StopFlag::default();
+    let rows = interruptible(py, &stop, || {
+        batch::run_jobs(&list, urdf, jobs, None, &stop, &|_| Ok(()))
+    })?
+    .map_err(|e| py_anyhow(py, &e))?;
     let table = rows
         .iter()
         .map(|r| {
