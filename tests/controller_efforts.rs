@@ -1,0 +1,44 @@
+//! Issue 32's core addition: `Simulation::controller_efforts` takes the controller's update
+//! of a sample before the sample is stepped, so that stepping with exactly those efforts
+//! (`advance_period(Some(..))`, what `erector.Simulation.step(sim.builtin_efforts())` does
+//! from Python) runs as the controller alone: the same trace, bit for bit.
+use erector::sim::Built;
+use erector::trace::MemoryTrace;
+
+fn paper(sets: &[&str]) -> Built {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let sc = erector::scenario::load_scenario(path.as_ref(), &sets).unwrap();
+    let urdf = erector::sim::setup::resolve_urdf(&sc, path.as_ref());
+    erector::sim::build(&sc, &urdf).unwrap()
+}
+
+#[test]
+fn stepping_with_the_controllers_own_efforts_is_the_controllers_run() {
+    // 6 s: the free travel and the tips' touch at 4.8 s
+    let sets = ["sim.t_end_s=6.0"];
+    let sim = erector::control::simulation(paper(&sets));
+    let mut alone = MemoryTrace::new(&sim.trace_schema());
+    let a = erector::sim::run::run(sim, &mut alone, |_| {})
+        .unwrap()
+        .summary;
+
+    let mut sim = erector::control::simulation(paper(&sets));
+    let mut stepped = MemoryTrace::new(&sim.trace_schema());
+    let mut periods = 0;
+    while !sim.done() {
+        let tau = sim.controller_efforts().expect("at a sample").to_vec();
+        // asked twice at a sample, the controller updates once
+        assert_eq!(sim.controller_efforts().unwrap(), &tau[..]);
+        sim.advance_period(Some(&tau), &mut stepped).unwrap();
+        periods += 1;
+    }
+    assert_eq!(sim.controller_efforts(), None, "the run has ended");
+    let b = sim.summary();
+    assert_eq!(stepped.rows(), periods);
+    assert_eq!(alone.header(), stepped.header());
+    let bits = |t: &MemoryTrace| t.data().iter().map(|x| x.to_bits()).collect::<Vec<_>>();
+    assert!(bits(&alone) == bits(&stepped), "the traces differ");
+    assert_eq!((a.steps, a.face_gap_final_m), (b.steps, b.face_gap_final_m));
+    assert!(a.t_cylinder_contact_s.is_some());
+}
