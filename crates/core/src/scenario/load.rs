@@ -12,23 +12,30 @@ pub struct ScenarioError {
     /// The file (this one or its base) and the OS error, when reading it failed for an
     /// environment reason (`error::environment_failure`): an I/O failure, exit 74.
     pub read_failed: Option<(PathBuf, i32)>,
+    /// The scenario key the message names (`robot.q_start`), when it names one.
+    pub key: Option<String>,
 }
 
-/// Bad input of kind `Scenario`, the error kept (its key, today, only in the message); a
-/// file the OS failed to read (too many open files) is an I/O failure naming it.
+/// Bad input of kind `Scenario`, the error kept with its key; a file the OS failed to read
+/// (too many open files) is an I/O failure naming it.
 impl From<ScenarioError> for crate::error::Error {
     fn from(e: ScenarioError) -> Self {
         match e.read_failed {
             Some((f, os)) => crate::error::read_failed(f, os),
-            None => crate::error::Error::invalid(crate::error::InputKind::Scenario, None, e),
+            None => {
+                let key = e.key.clone();
+                crate::error::Error::invalid(crate::error::InputKind::Scenario, key, e)
+            }
         }
     }
 }
 
 pub(super) fn err(file: &Path, message: impl Into<String>) -> ScenarioError {
+    let message = message.into();
     ScenarioError {
         file: file.into(),
-        message: message.into(),
+        key: key_in(&message),
+        message,
         read_failed: None,
     }
 }
@@ -45,6 +52,25 @@ pub(super) fn read_err(
         read_failed: crate::error::environment_failure(e).map(|os| (read.to_path_buf(), os)),
         ..err(file, message)
     }
+}
+
+/// The scenario key a message names, by the forms the messages take: `KEY = VALUE: ..`,
+/// `--set KEY: ..`, `--set KEY=VALUE: ..` (or a sweep's `param`), `line L, column C: KEY:
+/// ..`; a key is dotted lowercase words. None for a message naming no key.
+pub fn key_in(message: &str) -> Option<String> {
+    let mut m = message;
+    if m.starts_with("line ") {
+        m = m.split_once(": ")?.1;
+    }
+    if let Some((label, rest)) = m.split_once(' ') {
+        if label == "--set" || label == "param" {
+            m = rest;
+        }
+    }
+    let end = m.find(|c: char| !(c.is_ascii_alphanumeric() || c == '_' || c == '.'))?;
+    let (key, after) = m.split_at(end);
+    let named = [": ", " = ", "="].iter().any(|s| after.starts_with(s));
+    (named && key.starts_with(|c: char| c.is_ascii_lowercase())).then(|| key.to_string())
 }
 
 /// 1-based line and column of a byte offset.
