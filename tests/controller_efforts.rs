@@ -2,16 +2,9 @@
 //! of a sample before the sample is stepped, so that stepping with exactly those efforts
 //! (`advance_period(Some(..))`, what `erector.Simulation.step(sim.builtin_efforts())` does
 //! from Python) runs as the controller alone: the same trace, bit for bit.
-use erector::sim::Built;
+mod common;
+use common::paper;
 use erector::trace::MemoryTrace;
-
-fn paper(sets: &[&str]) -> Built {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let sc = erector::scenario::load_scenario(path.as_ref(), &sets).unwrap();
-    let urdf = erector::sim::setup::resolve_urdf(&sc, path.as_ref());
-    erector::sim::build(&sc, &urdf).unwrap()
-}
 
 #[test]
 fn stepping_with_the_controllers_own_efforts_is_the_controllers_run() {

@@ -1,6 +1,8 @@
 //! Issue 29's acceptance checks of the controller seam: a controller that a user writes
 //! against `erector::sim::Controller` (not the built-in hybrid one) places the paper's
 //! segment, and the plant runs without any controller.
+mod common;
+use common::paper;
 use erector::dynamics::{gravity, jacobian::frame_jacobian, kinematics::frame_pose, DynData};
 use erector::model::RobotModel;
 use erector::sensor::Measurements;
@@ -108,15 +110,6 @@ impl Controller for FaceImpedance {
             *t = self.g[q] + self.model.joints[q].damping * m.qd[q] + j.column(q).dot(&wrench);
         }
     }
-}
-
-/// `scenarios/paper.toml` with `sets`, built.
-fn paper(sets: &[&str]) -> Built {
-    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
-    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
-    let sc = erector::scenario::load_scenario(path.as_ref(), &sets).unwrap();
-    let urdf = erector::sim::setup::resolve_urdf(&sc, path.as_ref());
-    erector::sim::build(&sc, &urdf).unwrap()
 }
 
 /// The paper's placement as shipped, no sets: the flange F/T sensor, the paper's 10%/1%

@@ -122,3 +122,12 @@ pub fn with_pkg() -> erector::model::LoadOptions {
 pub fn json(p: &Path) -> serde_json::Value {
     serde_json::from_str(&std::fs::read_to_string(p).unwrap()).unwrap()
 }
+
+/// `scenarios/paper.toml` with `sets`, built.
+pub fn paper(sets: &[&str]) -> erector::sim::Built {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
+    let sets: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
+    let sc = erector::scenario::load_scenario(path.as_ref(), &sets).unwrap();
+    let urdf = erector::sim::setup::resolve_urdf(&sc, path.as_ref());
+    erector::sim::build(&sc, &urdf).unwrap()
+}
