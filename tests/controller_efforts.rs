@@ -35,3 +35,33 @@ fn stepping_with_the_controllers_own_efforts_is_the_controllers_run() {
     assert_eq!((a.steps, a.face_gap_final_m), (b.steps, b.face_gap_final_m));
     assert!(a.t_cylinder_contact_s.is_some());
 }
+
+/// A phase switch keeps the trace's columns: a controller declaring other telemetry than
+/// the first one's is refused (the run goes on with the first), the same declaration is
+/// taken; efforts given for one period hold, without a controller, into the next.
+#[test]
+fn a_controller_swap_keeps_the_trace_columns_and_given_efforts_hold() {
+    let mut sim = erector::control::simulation(paper(&["sim.t_end_s=0.02"]));
+    let mut sink = MemoryTrace::new(&sim.trace_schema());
+    sim.advance_period(None, &mut sink).unwrap();
+    let refused = sim
+        .set_controller(None)
+        .expect_err("no telemetry against the hybrid's 12");
+    assert!(refused.is_empty());
+    let again = erector::control::builtin(sim.built());
+    sim.set_controller(Some(again)).expect("the same columns");
+    while sim.advance_period(None, &mut sink).unwrap() {}
+    assert!(sim.summary().stable);
+
+    let mut bare = erector::sim::Simulation::new(paper(&["sim.t_end_s=0.01"]), None);
+    let tau: Vec<f64> = (0..bare.efforts().len()).map(|k| 10.0 * k as f64).collect();
+    let mut none = erector::trace::NoTrace;
+    bare.advance_period(Some(&tau), &mut none).unwrap();
+    assert_eq!(bare.efforts(), &tau[..]);
+    bare.advance_period(None, &mut none).unwrap();
+    assert_eq!(
+        bare.efforts(),
+        &tau[..],
+        "a zero-order hold without a controller"
+    );
+}

@@ -18,8 +18,8 @@ pub struct RunResult {
 /// A run that owns its plant and its controller (issue 29: no borrowed lifetime, so that a
 /// Python object or an FMU instance can hold one). [`Simulation::advance`] steps the plant
 /// once; at every controller sample it senses, asks the controller (if any) for efforts,
-/// and records. Without a controller the efforts are those of [`Simulation::set_efforts`]
-/// (zero until set), held from sample to sample.
+/// and records. Efforts given to [`Simulation::advance_period`] replace the controller's for
+/// that period; without a controller and without them, the last efforts hold (zero at first).
 pub struct Simulation {
     lp: Loop,
     every: usize,
@@ -27,8 +27,7 @@ pub struct Simulation {
     t_end: Real,
     n_steps: usize,
     step: usize,
-    steps: usize,
-    /// Whether this sample's measurements are taken (they are, eagerly, after each step).
+    /// The current sample's sensor pose once its measurements are taken (once a sample).
     sensed: Option<crate::model::Iso>,
     /// Whether the controller has updated at this sample ([`Simulation::controller_efforts`]).
     controlled: bool,
@@ -51,7 +50,6 @@ impl Simulation {
             t_end,
             n_steps: (t_end / dt).round() as usize,
             step: 0,
-            steps: 0,
             sensed: None,
             controlled: false,
             stop: None,
@@ -139,7 +137,6 @@ impl Simulation {
             return Ok(false);
         }
         self.lp.b.plant.step(t, &self.lp.tau);
-        self.steps += 1;
         self.step += 1;
         Ok(true)
     }
@@ -151,9 +148,9 @@ impl Simulation {
         tau: Option<&[Real]>,
         trace: &mut dyn Sink,
     ) -> crate::error::Result<bool> {
-        let held = self.lp.external.take();
         if let Some(tau) = tau {
-            self.set_efforts(tau);
+            self.lp.external.copy_from_slice(tau);
+            self.lp.external_on = true;
         }
         let on = loop {
             if !self.advance(trace)? {
@@ -163,9 +160,7 @@ impl Simulation {
                 break true;
             }
         };
-        if tau.is_some() {
-            self.lp.external = held;
-        }
+        self.lp.external_on = false;
         Ok(on)
     }
 
@@ -208,25 +203,23 @@ impl Simulation {
         Some(&self.lp.tau)
     }
 
-    /// Sets the efforts of every joint (model order) for the coming samples, in place of the
-    /// controller's, until [`Simulation::clear_efforts`].
-    pub fn set_efforts(&mut self, tau: &[Real]) {
-        match &mut self.lp.external {
-            Some(e) => e.copy_from_slice(tau),
-            None => self.lp.external = Some(tau.to_vec()),
-        }
-    }
-
-    /// Gives the efforts back to the controller.
-    pub fn clear_efforts(&mut self) {
-        self.lp.external = None;
-    }
-
     /// Replaces the controller from the next sample on (a phase of a procedure), keeping
-    /// the plant's state. The trace's controller group is the first controller's.
-    pub fn set_controller(&mut self, controller: Option<Box<dyn Controller>>) {
+    /// the plant's state. The trace's controller group was declared by the first one, so a
+    /// controller with other telemetry columns is refused (its names in the error).
+    pub fn set_controller(
+        &mut self,
+        controller: Option<Box<dyn Controller>>,
+    ) -> Result<(), Vec<String>> {
+        let names = |c: &Option<Box<dyn Controller>>| {
+            c.as_ref().map_or(Vec::new(), |c| c.telemetry_names())
+        };
+        let new = names(&controller);
+        if new != names(&self.lp.ctrl) {
+            return Err(new);
+        }
         self.lp.ctrl = controller;
         self.controlled = false;
+        Ok(())
     }
 
     /// The joint efforts commanded at the last sample (every joint).
@@ -257,7 +250,7 @@ impl Simulation {
             let name = self.flag.signal().map_or("SIGINT", |s| s.0);
             stop = Some(format!(
                 "interrupted ({name}) at t = {:.3} s",
-                self.steps as Real * self.dt
+                self.step as Real * self.dt
             ));
         }
         let sc = &self.lp.b.scenario;
@@ -267,7 +260,7 @@ impl Simulation {
             seed: sc.seed,
             contact: sc.contact.as_str().into(),
             t_end_s: self.t_end,
-            steps: self.steps,
+            steps: self.step,
             wall_s: self.wall.elapsed().as_secs_f64(),
             stop_reason: stop,
             stable,

@@ -21,8 +21,10 @@ pub(super) struct Loop {
     pub(super) ctrl: Option<Box<dyn Controller>>,
     /// Its telemetry at the last update (the trace's controller group).
     pub(super) telemetry: Vec<Real>,
-    /// Efforts set from outside for the next sample ([`super::Simulation::set_efforts`]).
-    pub(super) external: Option<Vec<Real>>,
+    /// Efforts given from outside for the current controller period
+    /// ([`super::Simulation::advance_period`]), used while `external_on`; made once.
+    pub(super) external: Vec<Real>,
+    pub(super) external_on: bool,
     pub(super) ft: FtSensor,
     pub(super) enc: Encoders,
     pub(super) strokes: StrokeSensors,
@@ -77,7 +79,8 @@ impl Loop {
             dt_ctrl: sc.sim.dt_s * every as Real,
             ctrl,
             telemetry: vec![0.0; n_tel],
-            external: None,
+            external: vec![0.0; nq],
+            external_on: false,
             b,
         }
     }
@@ -120,8 +123,8 @@ impl Loop {
     /// Control, second half: efforts set from outside for this sample replace the
     /// controller's (those are held, as a zero-order hold).
     pub(super) fn apply_external(&mut self) {
-        if let Some(ext) = &self.external {
-            self.tau.copy_from_slice(ext);
+        if self.external_on {
+            self.tau.copy_from_slice(&self.external);
         }
     }
 
