@@ -62,7 +62,7 @@ fn one_step_check(path: &str, point: &str) {
     assert_eq!(tau[0], 0.0, "the locked joint gets no effort");
     let mut tips = vec![nalgebra::Vector3::zeros(); meas.strokes.len()];
     setup.cylinders.tips_into(&meas.strokes, &mut tips);
-    let (_, R_WC) = constraint_frame(&tips, &st.p_WT);
+    let (_, R_WC) = constraint_frame(&tips, &st.estimate.p_WT);
     let a_cmd = a_world(&st.a_C, &R_WC);
     assert!(a_cmd.norm() > 1e-3, "a non-trivial command: {a_cmd}");
 

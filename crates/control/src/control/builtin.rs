@@ -23,7 +23,7 @@ impl Controller for HybridController {
     }
 
     fn estimate(&self) -> Option<&Estimate> {
-        Some(&self.estimate)
+        Some(&self.status.estimate)
     }
 
     fn diagnostics(&self) -> Diagnostics {

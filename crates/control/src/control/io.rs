@@ -1,7 +1,7 @@
 //! The controller's inputs at build time (its frames, the locked joints, the cylinders'
 //! geometry) and what it reports each update.
 use crate::Real;
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::Vector3;
 
 type V3 = Vector3<Real>;
 
@@ -15,17 +15,13 @@ pub struct ControlStatus {
     pub damped: bool,
     /// Whether any effort hit the URDF limit (saturated).
     pub saturated: bool,
-    /// The controller's estimate of the segment pose (W).
-    pub p_WT: V3,
-    pub R_WT: Matrix3<Real>,
-    /// Sensed wrench on the segment in C, about the control point (`controller.control_point`:
-    /// T, or the leading face centre): [f; τ].
-    pub wrench_C: [Real; 6],
-    /// The F/T reading in S before compensation, as supervised (a suspect reading replaced
-    /// by the last good one): [f; τ] about S.
-    pub raw_S: [Real; 6],
-    /// The compensated reading in S, about S (the raw one for the ideal sensor).
-    pub comp_S: [Real; 6],
+    /// What the loop reads of the update (the seam's [`crate::sim::Estimate`]): the segment
+    /// pose by the controller's kinematics; C's axes and the control point F (T, or the
+    /// leading face centre, `controller.control_point`); the sensed wrench in C about F; the
+    /// F/T reading as supervised (a suspect one replaced by the last good one) and after
+    /// compensation (the raw one for the ideal sensor), about S; the momentum observer's
+    /// wrench estimate in C about F.
+    pub estimate: crate::sim::Estimate,
     /// Resolved acceleration in C.
     pub a_C: [Real; 6],
     /// Whether the F/T reading was held from an earlier sample (lost, frozen or saturated).
@@ -34,13 +30,8 @@ pub struct ControlStatus {
     pub ft_fallback: bool,
     /// The constraint frame's origin (W) and how many tips act (eq. 7-8) at this update.
     pub p_WC: V3,
-    /// The constraint frame's axes (W) and the control point F (W), as estimated.
-    pub R_WC: Matrix3<Real>,
-    pub p_WF: V3,
     pub tips_acting: usize,
-    /// The momentum observer's estimate of the wrench on the segment in C, about the control
-    /// point (as `wrench_C`), and its residual's part outside the range of Jᵀ.
-    pub est_C: [Real; 6],
+    /// The momentum observer's residual's part outside the range of Jᵀ.
     pub est_outside: Real,
 }
 

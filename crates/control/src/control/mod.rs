@@ -111,8 +111,6 @@ pub struct HybridController {
     updates: u64,
     cond: Real,
     pub status: ControlStatus,
-    /// The last update's estimate, as the loop reads it ([`crate::sim::Estimate`]).
-    estimate: crate::sim::Estimate,
 }
 
 impl HybridController {
@@ -174,16 +172,6 @@ impl HybridController {
             updates: 0,
             cond: 1.0,
             status: ControlStatus::default(),
-            estimate: crate::sim::Estimate {
-                p_WT: V3::zeros(),
-                R_WT: Matrix3::identity(),
-                R_WC: Matrix3::identity(),
-                p_WF: V3::zeros(),
-                wrench_C: [0.0; 6],
-                raw_S: [0.0; 6],
-                comp_S: [0.0; 6],
-                est_C: [0.0; 6],
-            },
             setup,
             model,
         }
@@ -226,31 +214,22 @@ impl HybridController {
             cond: self.cond,
             damped,
             saturated,
-            p_WT: terms.p_T,
-            R_WT: terms.R_WT,
-            wrench_C: [F[0], F[1], F[2], F[3], F[4], F[5]],
-            raw_S,
-            comp_S,
+            estimate: crate::sim::Estimate {
+                p_WT: terms.p_T,
+                R_WT: terms.R_WT,
+                R_WC,
+                p_WF: terms.p_F,
+                wrench_C: [F[0], F[1], F[2], F[3], F[4], F[5]],
+                raw_S,
+                comp_S,
+                est_C: self.estimate_C(&R_WC),
+            },
             a_C: [a_C[0], a_C[1], a_C[2], a_C[3], a_C[4], a_C[5]],
             ft_held: sensed.held,
             ft_fallback: self.contact.fallback(),
             p_WC: p_C,
-            R_WC,
-            p_WF: terms.p_F,
             tips_acting: self.acting_W.len(),
-            est_C: self.estimate_C(&R_WC),
             est_outside: self.sensorless.last.outside,
-        };
-        let st = &self.status;
-        self.estimate = crate::sim::Estimate {
-            p_WT: st.p_WT,
-            R_WT: st.R_WT,
-            R_WC: st.R_WC,
-            p_WF: st.p_WF,
-            wrench_C: st.wrench_C,
-            raw_S: st.raw_S,
-            comp_S: st.comp_S,
-            est_C: st.est_C,
         };
         &self.status
     }

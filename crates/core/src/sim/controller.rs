@@ -56,7 +56,7 @@ pub trait Controller: Send {
 }
 
 /// A controller's estimate at its last update (all in W unless said).
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Estimate {
     /// The segment frame T's pose by the controller's own kinematics.
     pub p_WT: V3,
