@@ -162,16 +162,12 @@ impl Loop {
         // the reading the controller uses (compensated for the flange sensor), in S; the
         // raw reading for a controller that reports no compensation
         let ft = &self.meas.ft;
-        let raw = |v: &V3, k: usize| v[k];
         let w = match &est {
             Some(e) => e.comp_S,
-            None => std::array::from_fn(|k| {
-                if k < 3 {
-                    raw(&ft.force_S, k)
-                } else {
-                    raw(&ft.torque_S, k - 3)
-                }
-            }),
+            None => {
+                let (f, t) = (&ft.force_S, &ft.torque_S);
+                [f.x, f.y, f.z, t.x, t.y, t.z]
+            }
         };
         let r_ws = x_ws.rotation.to_rotation_matrix();
         let fc = r_wc.transpose() * (r_ws * V3::new(w[0], w[1], w[2]));
