@@ -26,7 +26,11 @@ impl Environment {
     /// Sets the cylinders' motor targets for the step from `t` to `t + dt`: the schedule's
     /// stroke at `t + dt` (the motor spring acts at the end of the step), except that the
     /// relief valve stops the flow, so the target never leads the tip by more than one
-    /// step's advance plus `force_limit / stiffness`.
+    /// step's advance plus `force_limit / stiffness`. The pump's flow (the schedule's speed)
+    /// goes on after the schedule's stroke is used, until the tip bottoms out at `stroke_m`:
+    /// a loaded cylinder on its relief valve pushes at the set pressure whatever its stroke
+    /// (issue 30; it had been a spring 35 µm ahead of its tip from 12.8 s, 676 N when the
+    /// segment crept forward).
     ///
     /// Faults: a retreating tip's target runs back at the fault's speed from its last
     /// target; a stuck valve keeps the target ahead of the tip in position and speed, so
@@ -34,9 +38,7 @@ impl Environment {
     pub fn command_cylinders(&mut self, plant: &mut Multibody, t: Real) {
         let dt = plant.world.params.dt;
         let sched = scene::stroke_command(&self.cyl, t + dt);
-        let moving = t + dt > self.cyl.start_s && sched < self.cyl.stroke_m;
-        let v_cmd = if moving { self.cyl.speed_m_s } else { 0.0 };
-        let lead = self.cyl.force_limit_n / self.cyl.stiffness_n_m + v_cmd * dt;
+        let started = t + dt > self.cyl.start_s;
         for a in 0..self.acting.len() {
             let (retreat, stuck) = (
                 self.faults.tip_retreat.acts_on(a, t),
@@ -45,6 +47,9 @@ impl Environment {
             let tip = &mut self.tips[self.acting[a]];
             let y = plant.world.bodies[tip.body].translation().y;
             let stroke = y - tip.cylinder.p0_W.y;
+            let flow = started && stroke < self.cyl.stroke_m;
+            let v_cmd = if flow { self.cyl.speed_m_s } else { 0.0 };
+            let lead = self.cyl.force_limit_n / self.cyl.stiffness_n_m + v_cmd * dt;
             let (cmd, v_cmd) = if retreat {
                 let v = self.faults.tip_retreat.speed_m_s;
                 ((tip.stroke_cmd_m - v * dt).max(0.0), -v)

@@ -7,7 +7,7 @@ use super::cylinders::Tip;
 use super::multibody::Multibody;
 use super::world::groups;
 use crate::model::Iso;
-use crate::scenario::{Analytic, ContactMode, Scenario, SegmentCollider};
+use crate::scenario::{Analytic, ContactMode, RingFace, Scenario, SegmentCollider};
 use crate::scene::{Layout, Sector};
 use crate::Real;
 use nalgebra::Vector3;
@@ -209,14 +209,46 @@ fn insert_ring(
         .iter()
         .map(|p| HalfSpaces::of(&p.X_RP, &p.shape))
         .collect();
-    let col = ring_collider(ring.compound(), sc).solver_groups(solver_groups(
+    let plane = sc.ring.face_contact == RingFace::Plane;
+    let mut col = ring_collider(ring.compound(), sc).solver_groups(solver_groups(
         analytic,
         groups::RING,
         groups::SEGMENT,
     ));
-    let collider = w
+    if plane {
+        // the robot's links still meet the pieces; the segment meets the face plane below
+        col = col.collision_groups(InteractionGroups::new(
+            groups::RING,
+            groups::ROBOT,
+            InteractionTestMode::And,
+        ));
+    }
+    let pieces = w
         .colliders
         .insert_with_parent(col, ring_body, &mut w.bodies);
+    if !plane {
+        return (ring_body, pieces, cells);
+    }
+    // The face the segment meets: the plane y_R = 0 bounding the ring (y_R > 0), as one box
+    // reaching 1 m beyond the outer radius (its edges far from any segment), so every contact
+    // normal is the face's, recycled or not (issue 30); a half-space would do the same but
+    // its infinite bounds keep rapier from ever recycling the pair (twice the run's cost).
+    // It also backs the joint gaps, a few mm under a rigid face 2 m wide; the probes still
+    // test ring material for the penetration they report.
+    let (reach, depth) = (ring.sector.r2 + 1.0, sc.ring.width_m / 2.0);
+    let face = ColliderBuilder::cuboid(reach, depth, reach)
+        .position(Pose::from_translation(Vector::new(0.0, depth, 0.0)))
+        .density(0.0)
+        .friction(sc.analytic.friction)
+        .collision_groups(InteractionGroups::new(
+            groups::RING,
+            groups::SEGMENT,
+            InteractionTestMode::And,
+        ))
+        .solver_groups(solver_groups(analytic, groups::RING, groups::SEGMENT));
+    let collider = w
+        .colliders
+        .insert_with_parent(face, ring_body, &mut w.bodies);
     (ring_body, collider, cells)
 }
 

@@ -40,6 +40,26 @@ pub struct Ring {
     /// joints at `stagger_deg + k · 360/segments` from the crown.
     #[serde(default, skip_serializing_if = "RingFrame::is_slot")]
     pub frame: RingFrame,
+    /// What the new segment meets in engine mode (issue 30): `plane` (default), the face as
+    /// one half-space, or `pieces`, the ring's convex pieces, whose coplanar edges (facet
+    /// boundaries, the joint behind the segment's middle) gave contact normals along the
+    /// face (a tangential wall, frozen by contact recycling: results/convergence/).
+    #[serde(default, skip_serializing_if = "RingFace::is_plane")]
+    pub face_contact: RingFace,
+}
+
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
+#[serde(rename_all = "snake_case")]
+pub enum RingFace {
+    #[default]
+    Plane,
+    Pieces,
+}
+
+impl RingFace {
+    fn is_plane(&self) -> bool {
+        *self == RingFace::Plane
+    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
@@ -71,6 +91,7 @@ impl Default for Ring {
             mount_stiffness_n_m: 1.0e6,
             mount_damping_n_s_m: 1.0e4,
             frame: RingFrame::Slot,
+            face_contact: RingFace::Plane,
         }
     }
 }

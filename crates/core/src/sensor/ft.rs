@@ -86,12 +86,17 @@ impl FtSensor {
         R_WS: &Rotation3<Real>,
         dt: Real,
     ) -> FtReading {
+        self.sample_S(t_s, &(R_WS.inverse() * f_W), &(R_WS.inverse() * tau_W), dt)
+    }
+
+    /// Samples the wrench `(f_S, τ_S)` the sensor's element takes, in S about S's origin
+    /// (the mean over the controller period, see `sim::stages`).
+    pub fn sample_S(&mut self, t_s: Real, f_S: &V3, tau_S: &V3, dt: Real) -> FtReading {
         let c = &self.cfg;
         // a warm-up drift: first order towards its final offset
         let k = 1.0 - (-t_s / c.drift_time_s).exp();
-        let mut f = R_WS.inverse() * f_W + V3::from(c.bias_force_n) + V3::from(c.drift_force_n) * k;
-        let mut t =
-            R_WS.inverse() * tau_W + V3::from(c.bias_torque_nm) + V3::from(c.drift_torque_nm) * k;
+        let mut f = f_S + V3::from(c.bias_force_n) + V3::from(c.drift_force_n) * k;
+        let mut t = tau_S + V3::from(c.bias_torque_nm) + V3::from(c.drift_torque_nm) * k;
         if self.bias_step_active(t_s) {
             f += V3::from(self.bias_step.force_n);
             t += V3::from(self.bias_step.torque_nm);

@@ -137,6 +137,7 @@ impl Simulation {
             return Ok(false);
         }
         self.lp.b.plant.step(t, &self.lp.tau);
+        self.lp.accumulate_ft();
         self.step += 1;
         Ok(true)
     }

@@ -47,6 +47,10 @@ pub(super) struct Loop {
     /// Free joints (checked for health; locked ones do not move).
     pub(super) free: Vec<usize>,
     pub(super) dt_ctrl: Real,
+    /// The F/T element's wrench (S, about S) summed over the engine steps since the last
+    /// sample, and their count; used when the period holds more than one step.
+    pub(super) ft_sum: (V3, V3, u32),
+    pub(super) average_ft: bool,
 }
 
 impl Loop {
@@ -77,6 +81,8 @@ impl Loop {
             stroke_err: vec![0.0; n_tips],
             free,
             dt_ctrl: sc.sim.dt_s * every as Real,
+            ft_sum: (V3::zeros(), V3::zeros(), 0),
+            average_ft: every > 1,
             ctrl,
             telemetry: vec![0.0; n_tel],
             external: vec![0.0; nq],
@@ -85,22 +91,50 @@ impl Loop {
         }
     }
 
-    /// Sense: the encoders, the F/T sensor (at the flange: what the payload transmits about
-    /// S; ideal: the contact wrench about S) and the stroke sensors read the truth at `t`.
+    /// After each engine step of a period of several: the F/T element's wrench of that step
+    /// (at the flange: what the payload transmits about S; ideal: the contact wrench), in S.
+    pub(super) fn accumulate_ft(&mut self) {
+        if !self.average_ft {
+            return;
+        }
+        let (f, t) = self.element_wrench().1;
+        let s = &mut self.ft_sum;
+        (s.0, s.1, s.2) = (s.0 + f, s.1 + t, s.2 + 1);
+    }
+
+    /// The sensor's pose and the wrench its element takes now, in S about S's origin.
+    fn element_wrench(&self) -> (Iso, (V3, V3)) {
+        let truth = self.b.plant.truth();
+        let x_ws = truth.link_pose(self.sensor_link);
+        let (f_w, t_w) = truth.flange_wrench_about(&x_ws.translation.vector);
+        let r_sw = x_ws.rotation.to_rotation_matrix().inverse();
+        (x_ws, (r_sw * f_w, r_sw * t_w))
+    }
+
+    /// Sense, as the hardware delivers at the sample `t`: the encoders (joint positions and
+    /// the drives' velocities) and the stroke sensors latch the truth at `t`; the F/T sensor
+    /// delivers the mean of its element's wrench over the engine steps of the period that
+    /// ends at `t` (a boxcar anti-aliasing filter). Its inertial part is then the payload's
+    /// mean acceleration over the period, `(v_k - v_{k-1}) / T`: the finite difference of
+    /// latched velocities the controller's compensation takes (issue 30: the last engine
+    /// step's acceleration against it was 91 N RMS off at dt 0.25 ms, 1 kHz).
     pub(super) fn sense(&mut self, t: Real) -> Iso {
+        let (x_ws, (mut f_s, mut t_s)) = self.element_wrench();
+        let (sf, st, n) = self.ft_sum;
+        if n > 0 {
+            (f_s, t_s) = (sf / n as Real, st / n as Real);
+            self.ft_sum = (V3::zeros(), V3::zeros(), 0);
+        }
         let truth = self.b.plant.truth();
         truth.q_into(&mut self.q);
         truth.qd_into(&mut self.qd);
-        let x_ws = truth.link_pose(self.sensor_link);
-        let (f_w, t_w) = truth.flange_wrench_about(&x_ws.translation.vector);
         for (a, s) in self.stroke_true.iter_mut().enumerate() {
             *s = truth.stroke(a);
         }
         let m = &mut self.meas;
         m.t = t;
         self.enc.sample(t, &self.q, &self.qd, &mut m.q, &mut m.qd);
-        let r_ws = x_ws.rotation.to_rotation_matrix();
-        m.ft = self.ft.sample(t, &f_w, &t_w, &r_ws, self.dt_ctrl);
+        m.ft = self.ft.sample_S(t, &f_s, &t_s, self.dt_ctrl);
         self.strokes.sample(&self.stroke_true, &mut m.strokes);
         // the efforts delivered over the last step (the command, before the joints' friction)
         self.b.efforts.sample(&self.tau, &mut m.efforts);

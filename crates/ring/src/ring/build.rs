@@ -105,7 +105,10 @@ pub(super) fn phase_dir(
 pub(super) struct Phase {
     pub(super) summary: crate::report::Summary,
     pub(super) q_end: Vec<Real>,
+    /// The segment's pose at the end, relative to the ring behind as it stands unloaded.
     pub(super) X_WT_end: Iso,
+    /// How far the ring behind's mount was compressed at the end (mm, along its normal).
+    pub(super) mount_mm: Real,
     pub(super) neighbour_peak: Real,
     pub(super) effort_ratio: Real,
 }
@@ -149,8 +152,15 @@ pub(super) fn run_phase(
             ratio = ratio.max(t.abs() / l);
         }
     }
-    let q_end = r.plant().truth().q();
-    let X_WT_end = r.plant().truth().segment_pose();
+    let truth = r.plant().truth();
+    let q_end = truth.q();
+    // the pose against the unloaded ring behind: its mount's compression under the push
+    // (about 1 mm at 900 N) is the ring's, not the placement's (issue 30), reported apart
+    let (X_WR0, X_WR) = (truth.layout().ring.X_WR, truth.ring_pose());
+    let X_WT_end = X_WR0 * X_WR.inverse() * truth.segment_pose();
+    let mount_mm = (X_WR.translation.vector - X_WR0.translation.vector)
+        .dot(&truth.layout().ring.face_normal_W())
+        * 1e3;
     let summary = r.finish().0.summary;
     if let Some(rd) = &run_dir {
         rd.finish(trace, &summary)?;
@@ -159,6 +169,7 @@ pub(super) fn run_phase(
         summary,
         q_end,
         X_WT_end,
+        mount_mm,
         neighbour_peak: peak,
         effort_ratio: ratio,
     })

@@ -36,6 +36,9 @@ pub struct SegmentRecord {
     pub tangential_mm: Real,
     pub rotation_mrad: Real,
     pub face_gap_mm: Real,
+    /// The ring behind's mount compression at the end of the hold (mm): kept out of the
+    /// bolted pose, which is relative to the unloaded ring.
+    pub mount_compression_mm: Real,
     pub force_y_final_n: Option<Real>,
     /// Peak contact force of the placed neighbours on it (N), and the largest commanded
     /// effort over its limit (any joint, both runs).
@@ -82,6 +85,7 @@ impl SegmentRecord {
             tangential_mm: Real::NAN,
             rotation_mrad: Real::NAN,
             face_gap_mm: Real::NAN,
+            mount_compression_mm: Real::NAN,
             force_y_final_n: None,
             neighbour_force_peak_n: t.neighbour_peak,
             effort_ratio_max: t.effort_ratio,
@@ -109,6 +113,7 @@ impl SegmentRecord {
         self.tangential_mm = d.dot(&p.tangent) * 1e3;
         self.rotation_mrad = e.rotation.angle() * 1e3;
         self.face_gap_mm = ps.face_gap_final_m * 1e3;
+        self.mount_compression_mm = pl.mount_mm;
         self.force_y_final_n = ps.force_y_final_n;
         self.neighbour_force_peak_n = self.neighbour_force_peak_n.max(pl.neighbour_peak);
         self.effort_ratio_max = self.effort_ratio_max.max(pl.effort_ratio);

@@ -126,7 +126,7 @@ pub fn csv_opt(v: Option<Real>) -> String {
 
 /// `ring.csv`: one row a segment.
 pub fn ring_csv(o: &RingOutcome) -> String {
-    let mut t = String::from("order,slot,key,angle_deg,mass_kg,t_pickup_s,t_arrival_s,t_contact_s,t_flush_s,t_release_s,return_s,travel_s,push_s,align_s,bolting_s,cycle_s,radial_mm,axial_mm,tangential_mm,rotation_mrad,face_gap_mm,force_y_final_n,neighbour_force_peak_n,effort_ratio_max,saturated_samples,placement_pass,stable,stop_reason\n");
+    let mut t = String::from("order,slot,key,angle_deg,mass_kg,t_pickup_s,t_arrival_s,t_contact_s,t_flush_s,t_release_s,return_s,travel_s,push_s,align_s,bolting_s,cycle_s,radial_mm,axial_mm,tangential_mm,rotation_mrad,face_gap_mm,mount_compression_mm,force_y_final_n,neighbour_force_peak_n,effort_ratio_max,saturated_samples,placement_pass,stable,stop_reason\n");
     for r in &o.segments {
         let row = [
             r.order.to_string(),
@@ -150,6 +150,7 @@ pub fn ring_csv(o: &RingOutcome) -> String {
             format!("{}", r.tangential_mm),
             format!("{}", r.rotation_mrad),
             format!("{}", r.face_gap_mm),
+            format!("{}", r.mount_compression_mm),
             csv_opt(r.force_y_final_n),
             format!("{}", r.neighbour_force_peak_n),
             format!("{}", r.effort_ratio_max),
