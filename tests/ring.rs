@@ -97,11 +97,22 @@ fn three_segments_close_their_joints_and_the_figures_are_the_traces() {
             (t_rec - t_ring).abs() <= 1e-3 + 1e-9,
             "{t_rec} against the trace's {t_ring}"
         );
+        // the bolted pose is the trace's last, taken back by the ring behind's mount
+        // compression (a translation along its axis: issue 30), to round-off
         let last = trace.last().unwrap();
         let p = &placed[i];
-        for (a, b) in [("seg_x_m", "x_m"), ("seg_y_m", "y_m"), ("seg_z_m", "z_m")] {
-            assert_eq!(num(&th, last, a), num(&ph, p, b), "{a}");
-        }
+        let d: f64 = [("seg_x_m", "x_m"), ("seg_y_m", "y_m"), ("seg_z_m", "z_m")]
+            .iter()
+            .map(|(a, b)| (num(&th, last, a) - num(&ph, p, b)).powi(2))
+            .sum::<f64>()
+            .sqrt();
+        let c = num(&h, r, "mount_compression_mm");
+        assert!((d * 1e3 - c.abs()).abs() < 1e-6, "{d} m against {c} mm");
+        // against the unloaded ring behind the leading face lies within the gap rule's
+        // 0.5 mm (0.91-1.11 mm past it with the compression baked in); the compression
+        // under the 900 N is its own column
+        assert!(num(&h, r, "axial_mm").abs() < 0.5, "{r:?}");
+        assert!(c > 0.5, "the mount took the push: {c} mm");
     }
     let (jh, joints) = csv(&dir.join("joints.csv"));
     assert_eq!(joints.len(), 2, "joints 3|4 and 4|5");

@@ -95,7 +95,7 @@ impl Environment {
         let mut cop = V3::zeros();
         let mut wsum = 0.0;
         let x_wt = X_WT;
-        let ring_near = self.near(plant, self.ring_collider);
+        let ring_near = self.near(plant, self.ring_contact);
         self.ring_probe(
             plant,
             &x_wt,
@@ -205,7 +205,7 @@ impl Environment {
         let X_WT = self.segment_pose(plant);
         let mut pen = 0.0_f64;
         let mut deepest = None;
-        let ring_near = self.near(plant, self.ring_collider);
+        let ring_near = self.near(plant, self.ring_contact);
         self.ring_probe(
             plant,
             &X_WT,
@@ -238,7 +238,7 @@ impl Environment {
     }
 
     fn source_of(&self, c: ColliderHandle) -> Option<usize> {
-        if c == self.ring_collider {
+        if c == self.ring_contact {
             return Some(0);
         }
         if let Some(s) = self.acting.iter().position(|&k| self.tips[k].collider == c) {

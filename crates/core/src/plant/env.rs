@@ -27,7 +27,11 @@ pub struct Environment {
     pub(super) segment_collider: ColliderHandle,
     pub(super) segment_link_id: usize,
     pub(super) ring_body: RigidBodyHandle,
+    /// The ring's pieces (what the robot's links meet, and what figures draw).
     pub(super) ring_collider: ColliderHandle,
+    /// The collider the segment meets on the ring: its face as one plane
+    /// (`ring.face_contact = "plane"`), else the pieces (`ring_collider`).
+    pub(super) ring_contact: ColliderHandle,
     /// The placed segments of a ring build, on the ring body: together the last contact
     /// source (after the tips), so the sensors see them.
     pub(super) placed_colliders: Vec<ColliderHandle>,
@@ -99,7 +103,7 @@ impl Environment {
             .expect("segment link is in the multibody");
         let X_WT0: Iso = Iso::from(*w.bodies[segment_body].position()) * segment_offset;
         let layout = Layout::new(sc, &X_WT0);
-        let (ring_body, ring_collider, ring_cells) = insert_ring(mb, sc, &layout);
+        let (ring_body, (ring_collider, ring_contact), ring_cells) = insert_ring(mb, sc, &layout);
         let placed_colliders = insert_placed(mb, sc, &layout, ring_body);
         let (tips, acting) = insert_tips(mb, sc, &layout);
         let face_points_T = layout
@@ -118,6 +122,7 @@ impl Environment {
             segment_link_id,
             ring_body,
             ring_collider,
+            ring_contact,
             placed_colliders,
             ring_cells,
             tips,
@@ -172,7 +177,11 @@ fn insert_ring(
     mb: &mut Multibody,
     sc: &Scenario,
     layout: &Layout,
-) -> (RigidBodyHandle, ColliderHandle, Vec<HalfSpaces>) {
+) -> (
+    RigidBodyHandle,
+    (ColliderHandle, ColliderHandle),
+    Vec<HalfSpaces>,
+) {
     let w = &mut mb.world;
     let ring = &layout.ring;
     let analytic = sc.contact == ContactMode::Analytic;
@@ -227,7 +236,7 @@ fn insert_ring(
         .colliders
         .insert_with_parent(col, ring_body, &mut w.bodies);
     if !plane {
-        return (ring_body, pieces, cells);
+        return (ring_body, (pieces, pieces), cells);
     }
     // The face the segment meets: the plane y_R = 0 bounding the ring (y_R > 0), as one box
     // reaching 1 m beyond the outer radius (its edges far from any segment), so every contact
@@ -246,10 +255,10 @@ fn insert_ring(
             InteractionTestMode::And,
         ))
         .solver_groups(solver_groups(analytic, groups::RING, groups::SEGMENT));
-    let collider = w
+    let face = w
         .colliders
         .insert_with_parent(face, ring_body, &mut w.bodies);
-    (ring_body, collider, cells)
+    (ring_body, (pieces, face), cells)
 }
 
 /// A collider of the ring body: massless, the scenario's friction, meeting the segment and

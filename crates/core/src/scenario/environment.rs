@@ -44,7 +44,6 @@ pub struct Ring {
     /// one half-space, or `pieces`, the ring's convex pieces, whose coplanar edges (facet
     /// boundaries, the joint behind the segment's middle) gave contact normals along the
     /// face (a tangential wall, frozen by contact recycling: results/convergence/).
-    #[serde(default, skip_serializing_if = "RingFace::is_plane")]
     pub face_contact: RingFace,
 }
 
@@ -54,12 +53,6 @@ pub enum RingFace {
     #[default]
     Plane,
     Pieces,
-}
-
-impl RingFace {
-    fn is_plane(&self) -> bool {
-        *self == RingFace::Plane
-    }
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize, Default)]
