@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates every committed result (about 35 minutes on 2 cores, half of it results/sensorless; results/bench.md: tools/bench_tables.py). Traces are not kept.
+# Regenerates every committed result (about 60 minutes on 2 cores: results/convergence/draws 25, results/sensorless 15; results/bench.md: tools/bench_tables.py). Traces are not kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -q
@@ -23,6 +23,7 @@ for v in sweep_variants sweep_variants_doi10k; do
   $E plot results/$v
 done
 bash results/convergence/run.sh
+bash results/convergence/run_draws.sh
 bash results/sensorless/run.sh
 bash results/erector6/run.sh
 bash results/ring/run.sh

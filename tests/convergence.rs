@@ -128,8 +128,9 @@ fn the_hold_does_not_chatter_at_other_steps_and_rates() {
 
 /// Issue 30: after the schedule's stroke is used (12.8 s) a loaded cylinder stays on its
 /// relief valve: its force is the relief force, whatever the segment's creep (it had been a
-/// spring 35 µm ahead of its tip, 676 N when the segment crept forward). 1 N: the motor's
-/// impulse is clamped at the limit, the read-back is Newton on the tip (round-off).
+/// spring 35 µm ahead of its tip: 699.2-699.4 N on this draw, 676 N on others when the
+/// segment crept forward). 0.01 N: the motor's impulse is clamped at the limit and the
+/// read-back is Newton on the tip, so only round-off remains (it reads 700.000).
 #[test]
 fn the_cylinders_push_at_their_relief_force_through_the_hold() {
     let (_, m) = run_to(20.0, &[], true);
@@ -144,7 +145,7 @@ fn the_cylinders_push_at_their_relief_force_through_the_hold() {
         if r[t] >= 13.0 {
             n += 1;
             for c in [c0, c1] {
-                assert!((r[c] - 700.0).abs() < 1.0, "t {} s: {} N", r[t], r[c]);
+                assert!((r[c] - 700.0).abs() < 0.01, "t {} s: {} N", r[t], r[c]);
             }
         }
     }

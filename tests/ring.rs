@@ -61,6 +61,31 @@ fn side_radius(h: &HashMap<String, usize>, row: &[String], side: usize, y: f64) 
 /// trace (to one sample, 1 ms), the bolted pose is the trace's last row (exact: the same
 /// state), and every joint's radial step recomputed from placed.csv by the test's own
 /// geometry equals joints.csv's (1e-9 mm: the same arithmetic on the same numbers).
+/// The largest distance of a bolted segment's leading-face corners (`placed.csv` row `p`)
+/// from the unloaded face of `scenarios/ring.toml`'s ring behind, positive past the face.
+fn leading_face_from_ring_behind(ph: &HashMap<String, usize>, p: &[String]) -> f64 {
+    let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/ring.toml");
+    let sc = erector::scenario::load_scenario(path.as_ref(), &[]).unwrap();
+    let mut sector = erector::scene::Sector::from_segment(&sc.segment);
+    sector.phi = num(ph, p, "phi_deg").to_radians();
+    let k: Vec<f64> = ["x_m", "y_m", "z_m", "rx_rad", "ry_rad", "rz_rad"]
+        .iter()
+        .map(|c| num(ph, p, c))
+        .collect();
+    let x = erector::scene::pose6(&[k[0], k[1], k[2], k[3], k[4], k[5]]);
+    let n = erector::scene::tunnel_tilt(&sc.ring) * nalgebra::Vector3::y();
+    let o = nalgebra::Vector3::new(sc.ring.radial_offset_m, sc.ring.face_y_m, 0.0);
+    let mut far = 0.0f64;
+    for r in [sector.r1, sector.r2] {
+        for t in [-sector.phi / 2.0, sector.phi / 2.0] {
+            let c = x.transform_point(&sector.point(r, t, sector.w / 2.0).into());
+            let d = n.dot(&(c.coords - o));
+            far = if d.abs() > far.abs() { d } else { far };
+        }
+    }
+    far
+}
+
 #[test]
 fn three_segments_close_their_joints_and_the_figures_are_the_traces() {
     let dir = fresh_tmp("ring", "three");
@@ -98,7 +123,8 @@ fn three_segments_close_their_joints_and_the_figures_are_the_traces() {
             "{t_rec} against the trace's {t_ring}"
         );
         // the bolted pose is the trace's last, taken back by the ring behind's mount
-        // compression (a translation along its axis: issue 30), to round-off
+        // compression (a translation along its axis: issue 30), within 1 µm: the mount's
+        // impulse joint holds its other five axes to its own tolerance (0.19 µm measured)
         let last = trace.last().unwrap();
         let p = &placed[i];
         let d: f64 = [("seg_x_m", "x_m"), ("seg_y_m", "y_m"), ("seg_z_m", "z_m")]
@@ -107,11 +133,12 @@ fn three_segments_close_their_joints_and_the_figures_are_the_traces() {
             .sum::<f64>()
             .sqrt();
         let c = num(&h, r, "mount_compression_mm");
-        assert!((d * 1e3 - c.abs()).abs() < 1e-6, "{d} m against {c} mm");
-        // against the unloaded ring behind the leading face lies within the gap rule's
-        // 0.5 mm (0.91-1.11 mm past it with the compression baked in); the compression
-        // under the 900 N is its own column
-        assert!(num(&h, r, "axial_mm").abs() < 0.5, "{r:?}");
+        assert!((d * 1e3 - c.abs()).abs() < 1e-3, "{d} m against {c} mm");
+        // against the unloaded ring behind the bolted leading face's corners lie within the
+        // gap rule's 0.5 mm of its face (0.91-1.11 mm past it with the compression baked
+        // in); the compression under the 900 N push is its own column
+        let d = leading_face_from_ring_behind(&ph, p);
+        assert!(d.abs() < 0.5e-3, "slot {}: {d} m from the face", slots[i]);
         assert!(c > 0.5, "the mount took the push: {c} mm");
     }
     let (jh, joints) = csv(&dir.join("joints.csv"));

@@ -97,8 +97,10 @@ const MC_RUN0: &str = "5225608189600411232";
 /// The shipped sensorless scenario passes every criterion (angle, gap, in-plane position,
 /// ring held, the true C.y force within 5% of 500 N in the push and the hold) with the
 /// scenario's model draw and with the Monte Carlo's first; with the paper's force gains on
-/// the same estimate that draw does not (measured: the ring lost at 12.8 s with the
-/// observer at 50 rad/s, results/sensorless/README.md), so the test fails if the
+/// the same estimate that draw does not (measured since issue 30, with the cylinders on
+/// their relief valves through the hold: the observer at 50 rad/s swings the hold between
+/// -1.4 and +1.4 kN, the ring lost and regained, 981 N RMS off f_d; before, with the
+/// cylinders a spring from 12.8 s, the ring was lost at 12.8 s), so the test fails if the
 /// scenario's gains stop mattering.
 #[test]
 fn the_sensorless_scenario_places_the_segment_on_the_estimate_alone() {
@@ -121,7 +123,12 @@ fn the_sensorless_scenario_places_the_segment_on_the_estimate_alone() {
         "controller.observer.gain_rad_s=50",
     ];
     let (_, sum) = run_seeded("paper_gains", sc, "30", &paper_gains, Some(MC_RUN0));
-    // it fails as measured: a stable run that loses the ring (not some other breakage)
+    // it fails as measured: a stable run whose hold swings (not some other breakage)
     let failed = failed(&sum);
-    assert_eq!(failed, ["ring_held"], "the paper's gains on the estimate");
+    assert_eq!(sum["stable"], true);
+    assert_eq!(
+        failed,
+        ["force_y_hold_rms_error_n"],
+        "the paper's gains on the estimate"
+    );
 }

@@ -84,10 +84,21 @@ def hold_table():
     return out
 
 
+def seed11():
+    if not os.path.exists(os.path.join(D, "seed11", "runs.csv")):
+        return []
+    r = list(rows("seed11").values())
+    h = [num(x, "force_y_hold_rms_error_n") for x in r]
+    t = [num(x, "inplane_tangential_final_m") * 1e3 for x in r]
+    return ["", f"Seed 11's 50 draws (`erector montecarlo scenarios/paper.toml --seed 11 --runs 50`): "
+            f"{sum(x['pass'] == 'true' for x in r)}/{len(r)} pass; hold RMS at most {max(h):.3f} N; "
+            f"tangential offset {min(t):.2f} to {max(t):.2f} mm."]
+
+
 def main():
     t, ok = table()
     block = ["<!-- tables: tools/convergence_draws.py -->", "", "### Each setting against the finest, per draw (50 draws)", ""] + t + \
-        ["", "### The hold at every plant step and controller rate that divides (20 draws)", ""] + hold_table() + ["", "<!-- end tables -->"]
+        ["", "### The hold at every plant step and controller rate that divides (20 draws)", ""] + hold_table() + seed11() + ["", "<!-- end tables -->"]
     p = os.path.join(D, "README.md")
     text = open(p).read() if os.path.exists(p) else "<!-- tables: tools/convergence_draws.py -->\n<!-- end tables -->\n"
     text = re.sub(r"<!-- tables: tools/convergence_draws.py -->.*<!-- end tables -->", lambda _: "\n".join(block), text, flags=re.S)

@@ -35,4 +35,6 @@ for dt in 0.001 0.0005 0.00025; do
     mc "hold_dt${dt}_${hz}hz" 20 "sim.dt_s=$dt" "controller.rate_hz=$hz"
   done
 done
+# the issue's other batch: seed 11's 50 draws at the shipped setting
+$E montecarlo $P --seed 11 --runs 50 --jobs 2 --quiet --force --out $D/seed11 || [ $? -eq 1 ]
 python3 tools/convergence_draws.py
