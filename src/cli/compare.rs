@@ -62,9 +62,10 @@ fn run_mode(
     let mut sc = sc.clone();
     sc.contact = mode;
     let b = sim::build(&sc, urdf)?;
+    let simulation = crate::control::simulation(b).with_stop(super::signals::stop().clone());
+    super::check_trace_size(&simulation)?;
     let d = RunDir::create(dir, &scenario::scenario_hash(&sc), force)?;
     d.write_scenario(&sc, urdf)?;
-    let simulation = crate::control::simulation(b).with_stop(super::signals::stop().clone());
     let mut w = d.trace_writer(&simulation.trace_schema())?;
     let r = sim::run::run(simulation, &mut w, |_| {})?;
     d.finish(Some(w), &r.summary)?;

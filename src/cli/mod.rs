@@ -244,6 +244,15 @@ pub fn check_jobs(j: Option<usize>) -> Result<(), Error> {
     }
 }
 
+/// Refuses a run whose trace would exceed `scenario::bounds::MAX_TRACE_BYTES` (issue 31):
+/// exit 2 naming `sim.t_end_s` and `controller.rate_hz`, before any directory is touched.
+pub fn check_trace_size(sim: &crate::sim::Simulation) -> Result<(), Error> {
+    let sc = &sim.built().scenario;
+    let columns = sim.trace_schema().header().len();
+    crate::scenario::bounds::check_trace_size(sc, columns, &sc.file)?;
+    Ok(())
+}
+
 /// `--runs` within 1..=[`MAX_RUNS`] (0 is refused by each command in its own words).
 pub fn check_runs(n: usize) -> Result<(), Error> {
     if n > MAX_RUNS {

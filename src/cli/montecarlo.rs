@@ -89,7 +89,10 @@ pub fn run(a: MonteCarloArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
         .unwrap_or((0, 1));
     let seed = a.seed.unwrap_or(sc.seed);
     // validate once before spending cores
-    sim::build(&sc, &urdf)?;
+    let built = sim::build(&sc, &urdf)?;
+    if a.traces {
+        super::check_trace_size(&crate::control::simulation(built))?;
+    }
     let out = a.out.dir(&format!("{}-montecarlo", sc.name));
     let indices = batch::shard_indices(a.runs, shard);
     let meta = serde_json::json!({

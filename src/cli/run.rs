@@ -57,9 +57,10 @@ pub fn run(a: RunArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     if a.replay {
         super::replay::require_rerun(&out)?;
     }
+    let simulation = crate::control::simulation(built).with_stop(super::signals::stop().clone());
+    super::check_trace_size(&simulation)?;
     let dir = RunDir::create(&out, &scenario::scenario_hash(&sc), a.force)?;
     dir.write_scenario(&sc, &urdf)?;
-    let simulation = crate::control::simulation(built).with_stop(super::signals::stop().clone());
     let mut trace = dir.trace_writer(&simulation.trace_schema())?;
     let bar = super::progress_bar(
         a.quiet,

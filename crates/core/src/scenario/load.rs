@@ -295,7 +295,7 @@ pub fn apply_sets_as(
 
 /// The scenario as a TOML table with every section, also those left out of the written
 /// scenario while at their defaults (so that `--set` finds their keys).
-fn full_table(sc: &Scenario) -> Result<toml::Table, String> {
+pub(super) fn full_table(sc: &Scenario) -> Result<toml::Table, String> {
     let mut table = toml::Table::try_from(sc).map_err(|e| e.to_string())?;
     let value = |v: Result<toml::Value, toml::ser::Error>| v.map_err(|e| e.to_string());
     if !table.contains_key("stroke") {

@@ -3,6 +3,7 @@
 //!
 //! Units are in the key names (`_m`, `_s`, `_n`, `_rad`, `_deg`, `_hz`, ...). Frames as
 //! docs/DESIGN.md §2: W tunnel frame, C constraint frame (x radial, y thrust, z = x × y).
+pub mod bounds;
 mod controller;
 mod environment;
 mod faults;

@@ -45,7 +45,8 @@ pub fn validate(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
             ),
         ));
     }
-    Ok(())
+    // every numeric key within its stated range, the run's steps bounded (issue 31)
+    super::bounds::check(sc, file)
 }
 
 /// Values that must be positive and finite, or within a physical range.
