@@ -186,6 +186,10 @@ fn place_at_slot(
     })
 }
 
+/// Iterations the SVD of a 6 × n Jacobian may take (it converges in tens; unbounded, a
+/// non-finite matrix never ends).
+const SVD_MAX_ITERATIONS: usize = 10_000;
+
 /// Newton on the free joints (from `q`, the pseudo-inverse step) until `frame` has the pose
 /// `target` (W) within 1e-12. `Err(Some(why))`: a free joint would leave its limits or the
 /// step failed; `Err(None)`: no convergence in 100 steps.
@@ -223,9 +227,16 @@ pub fn solve_pose(
             }
             return Ok(q);
         }
+        // a non-finite target or Jacobian made nalgebra's SVD loop for ever (issue 31)
+        if !e.iter().all(|x| x.is_finite()) {
+            return Err(Some("the pose to reach is not finite".into()));
+        }
         let jf = DMatrix::from_fn(6, free.len(), |r, c| j[(r, free[c])]);
+        // `svd`'s own tolerance, its iterations capped (converged SVDs take tens)
+        let eps = f64::EPSILON * 5.0;
         let dq = jf
-            .svd(true, true)
+            .try_svd(true, true, eps, SVD_MAX_ITERATIONS)
+            .ok_or_else(|| Some("the Jacobian's SVD did not converge".to_string()))?
             .solve(&e, 1e-9)
             .map_err(|e| Some(e.to_string()))?;
         for (c, &k) in free.iter().enumerate() {

@@ -208,6 +208,11 @@ pub fn build_ring(
     let prebuilt = placed.len();
     let mut first_pick: Option<Vec<Real>> = None;
     for (i, &k) in order.iter().enumerate() {
+        // stopped (SIGTERM): plan no further segment (the phases poll the flag themselves)
+        if stop.raised() {
+            built = false;
+            break;
+        }
         progress(i, order.len());
         let s = &geo.slots[k];
         let nb = plan::neighbours(k, rb.segments);
