@@ -20,9 +20,11 @@ pub struct CheckArgs {
 pub fn run(a: CheckArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     let path = &a.input.scenario;
     let text =
-        std::fs::read_to_string(path).map_err(|e| match crate::error::environment_failure(&e) {
-            Some(os) => crate::error::read_failed(path, os),
-            None => Error::Input(format!("{}: cannot read the file: {e}", path.display())),
+        crate::error::input::read_text(path, crate::error::input::TOML_MAX).map_err(|e| {
+            match crate::error::environment_failure(&e) {
+                Some(os) => crate::error::read_failed(path, os),
+                None => Error::Input(format!("{}: cannot read the file: {e}", path.display())),
+            }
         })?;
     // a sweep file: its `param` or a key only sweeps have (a sweep without parameters is
     // then refused as one, not read as a scenario inheriting its base)

@@ -35,7 +35,7 @@ fn input(msg: String) -> anyhow::Error {
 /// `runs.csv`, which must hold exactly the shard's own runs.
 fn read_shard(d: &Path) -> anyhow::Result<Shard> {
     let bj = d.join("batch.json");
-    let text = std::fs::read_to_string(&bj)
+    let text = crate::error::input::read_text(&bj, crate::error::input::TOML_MAX)
         .map_err(|e| input(format!("{}: {e}: not a batch output", bj.display())))?;
     let meta: serde_json::Value = serde_json::from_str(&text)
         .map_err(|e| input(format!("{}: not a batch description: {e}", bj.display())))?;
@@ -50,7 +50,7 @@ fn read_shard(d: &Path) -> anyhow::Result<Shard> {
         return Err(input(format!("{}: shard {shard} of {of}", bj.display())));
     }
     let p = d.join("runs.csv");
-    let rows = match std::fs::read_to_string(&p) {
+    let rows = match crate::error::input::read_table(&p) {
         // killed, or not started: only batch.json and the journal are there
         Err(e) => Err(format!(
             "{}: {e}: shard {shard}/{of} has not finished",

@@ -13,6 +13,8 @@
 //! Loading returns these as values (Drake's user-input tier); invariants are `assert!`.
 use std::path::{Path, PathBuf};
 
+pub mod input;
+
 /// What a command can fail with.
 #[derive(Debug, thiserror::Error)]
 pub enum Error {

@@ -7,6 +7,10 @@ use crate::scenario::{scenario_hash, Scenario};
 use crate::trace::{Schema, TraceWriter};
 use std::path::{Path, PathBuf};
 
+mod copy;
+pub use copy::check_compare_dir;
+use copy::{copy_hash, COPY_TAG};
+
 /// Writes `text` to `path` atomically: to `path.partial`, synced, then renamed over `path`.
 pub fn write_atomic(path: &Path, text: impl AsRef<[u8]>) -> Result<()> {
     let tmp = partial(path);
@@ -192,8 +196,11 @@ impl RunDir {
                 std::io::Error::other(e),
             )
         })?;
+        // the copy's own hash, of its body parsed as the loader parses it: readers recompute
+        // it (an edited copy), the run's hash ties the copy to summary.json
+        let own = copy_hash(&body).unwrap_or_default();
         let text = format!(
-            "# The resolved scenario of this run, written by erector (overrides applied; `urdf`\n# relative to this directory where one exists). scenario_hash of the run: {}.\n{}",
+            "# The resolved scenario of this run, written by erector (overrides applied; `urdf`\n# relative to this directory where one exists). scenario_hash of the run: {}.\n# {COPY_TAG}{own}.\n{}",
             scenario_hash(sc),
             body
         );
@@ -234,7 +241,7 @@ pub struct RunManifest {
 /// same scenario hash. One line naming the file at fault otherwise.
 pub fn check_run_dir(dir: &Path) -> Result<RunManifest> {
     let sp = dir.join("summary.json");
-    let text = std::fs::read_to_string(&sp).map_err(|e| {
+    let text = crate::error::input::read_text(&sp, crate::error::input::TOML_MAX).map_err(|e| {
         Error::input(format!(
             "{}: {e}: not a finished run (its manifest is written last)",
             sp.display()
@@ -267,22 +274,6 @@ pub fn check_run_dir(dir: &Path) -> Result<RunManifest> {
             )));
         }
     }
-    let cp = dir.join("scenario.toml");
-    if let Ok(copy) = std::fs::read_to_string(&cp) {
-        let tag = "scenario_hash of the run: ";
-        if let Some(h) = copy
-            .find(tag)
-            .and_then(|i| copy.get(i + tag.len()..i + tag.len() + 16))
-        {
-            if h != summary.scenario_hash {
-                return Err(Error::input(format!(
-                    "{}: scenario_hash {h}, {} says {}: the files are of different runs",
-                    cp.display(),
-                    sp.display(),
-                    summary.scenario_hash
-                )));
-            }
-        }
-    }
+    copy::check_copy(dir, &summary.scenario_hash)?;
     Ok(RunManifest { summary })
 }

@@ -98,10 +98,13 @@ pub fn load_sweep(path: &Path) -> Result<SweepFile, SweepError> {
         message: m,
         read_failed: None,
     };
-    let text = std::fs::read_to_string(path).map_err(|x| SweepError {
-        read_failed: crate::error::environment_failure(&x),
-        ..e(format!("cannot read the file: {x}"))
-    })?;
+    let text =
+        crate::error::input::read_text(path, crate::error::input::TOML_MAX).map_err(|x| {
+            SweepError {
+                read_failed: crate::error::environment_failure(&x),
+                ..e(format!("cannot read the file: {x}"))
+            }
+        })?;
     if !text
         .parse::<toml::Table>()
         .is_ok_and(|t| t.contains_key("param"))

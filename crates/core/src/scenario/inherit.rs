@@ -61,10 +61,11 @@ fn with_base(
     check_own_keys(text, &own, file)?;
     let dir = file.parent().unwrap_or(Path::new("."));
     let base_file = dir.join(&base);
-    let base_text = std::fs::read_to_string(&base_file).map_err(|e| {
-        let m = format!("base = {base:?}: cannot read {}: {e}", base_file.display());
-        super::load::read_err(file, &base_file, &e, m)
-    })?;
+    let base_text = crate::error::input::read_text(&base_file, crate::error::input::TOML_MAX)
+        .map_err(|e| {
+            let m = format!("base = {base:?}: cannot read {}: {e}", base_file.display());
+            super::load::read_err(file, &base_file, &e, m)
+        })?;
     let key = canonical(&base_file);
     if chain.contains(&key) {
         return Err(err(

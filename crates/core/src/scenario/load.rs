@@ -187,7 +187,7 @@ pub fn load(
 
 /// Reads a scenario file and applies `key.path=value` overrides.
 pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioError> {
-    let text = std::fs::read_to_string(path)
+    let text = crate::error::input::read_text(path, crate::error::input::TOML_MAX)
         .map_err(|e| read_err(path, path, &e, format!("cannot read the file: {e}")))?;
     let mut sc: Scenario = match super::inherit::merged_table(&text, path)? {
         None => toml::from_str(&text).map_err(|e| toml_error(&text, path, &e))?,

@@ -223,16 +223,9 @@ pub fn batch_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
 
 /// Overlays of a compare directory (engine vs analytic).
 pub fn compare_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
-    let manifest = dir.join("compare.json");
-    if !manifest.is_file() {
-        anyhow::bail!(
-            "{}: missing: the comparison did not finish (it is written last)",
-            manifest.display()
-        );
-    }
-    let [rows_e, rows_a] = ["engine", "analytic"]
-        .map(|m| crate::output::check_run_dir(&dir.join(m)).map(|r| r.summary.trace_rows));
-    let (rows_e, rows_a) = (rows_e?, rows_a?);
+    // the manifest, both halves, each of its own contact mode (issue 31)
+    let [e, a] = crate::output::check_compare_dir(dir)?;
+    let (rows_e, rows_a) = (e.summary.trace_rows, a.summary.trace_rows);
     let mut panels = Vec::new();
     let items = [
         ("sensor_C_fy_n", "sensor force along C.y", "C.y force (N)"),
@@ -301,7 +294,11 @@ pub fn plot_dir(dir: &Path, package_dirs: &[PathBuf]) -> anyhow::Result<Vec<Stri
     if !dir.is_dir() {
         anyhow::bail!("{}: no such directory", dir.display());
     }
-    if dir.join("engine").is_dir() && dir.join("analytic").is_dir() {
+    // a comparison by its manifest or either half: one missing is refused, not drawn
+    if ["compare.json", "engine", "analytic"]
+        .iter()
+        .any(|f| dir.join(f).exists())
+    {
         compare_figures(dir)
     } else if dir.join("batch.json").exists() {
         let kind = batch_meta(dir)?["kind"].as_str().unwrap_or("").to_string();
@@ -333,7 +330,8 @@ pub fn plot_dir(dir: &Path, package_dirs: &[PathBuf]) -> anyhow::Result<Vec<Stri
 /// A batch's `batch.json`.
 pub(crate) fn batch_meta(dir: &Path) -> anyhow::Result<serde_json::Value> {
     let p = dir.join("batch.json");
-    let text = std::fs::read_to_string(&p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    let text = crate::error::input::read_text(&p, crate::error::input::TOML_MAX)
+        .map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
     serde_json::from_str(&text)
         .map_err(|e| anyhow::anyhow!("{}: not a batch description: {e}", p.display()))
 }
@@ -359,7 +357,8 @@ pub(crate) fn finished_batch(
         );
     }
     let p = dir.join("runs.csv");
-    let text = std::fs::read_to_string(&p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    let text =
+        crate::error::input::read_table(&p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
     let records =
         crate::batch::parse_runs_csv(&text).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
     if s["runs"].as_u64() != Some(records.len() as u64) {

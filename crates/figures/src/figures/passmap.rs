@@ -59,7 +59,8 @@ pub fn sweep_figures(dir: &Path) -> anyhow::Result<Vec<String>> {
 
 /// The sweep's runs from `runs.csv`: the `keys` columns and `pass`.
 pub fn read_runs(p: &Path, keys: &[String]) -> anyhow::Result<Vec<Run>> {
-    let text = std::fs::read_to_string(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
+    let text =
+        crate::error::input::read_table(p).map_err(|e| anyhow::anyhow!("{}: {e}", p.display()))?;
     let mut lines = text.lines();
     let header: Vec<&str> = lines.next().unwrap_or_default().split(',').collect();
     let col = |n: &str| {

@@ -83,8 +83,9 @@ pub fn run_dirs(dir: &Path) -> anyhow::Result<Vec<(String, PathBuf)>> {
         .map(|m| (m.to_string(), dir.join(m)))
         .filter(|(_, d)| is_run(d))
         .collect();
-    for (_, d) in &both {
-        crate::output::check_run_dir(d)?;
+    if !both.is_empty() {
+        // a compare directory: its manifest and both halves, each of its own mode
+        crate::output::check_compare_dir(dir)?;
     }
     if both.is_empty() {
         if !dir.is_dir() {

@@ -321,13 +321,14 @@ fn parents_first(
 
 /// Reads a URDF file with urdf-rs, mapping failures to a [`ModelError`] naming the file.
 pub fn read_urdf(path: &Path) -> Result<urdf_rs::Robot, ModelError> {
-    let text = std::fs::read_to_string(path).map_err(|e| {
-        let issue = match crate::error::environment_failure(&e) {
-            Some(os) => UrdfIssue::ReadFailed(os),
-            None => UrdfIssue::Unreadable(e.to_string()),
-        };
-        ModelError::new(issue).in_file(path)
-    })?;
+    let text =
+        crate::error::input::read_text(path, crate::error::input::URDF_MAX).map_err(|e| {
+            let issue = match crate::error::environment_failure(&e) {
+                Some(os) => UrdfIssue::ReadFailed(os),
+                None => UrdfIssue::Unreadable(e.to_string()),
+            };
+            ModelError::new(issue).in_file(path)
+        })?;
     parse_urdf(&text).map_err(|e| e.in_file(path))
 }
 

@@ -48,6 +48,13 @@ use std::path::Path;
 /// chunks (no line is held).
 pub fn count_rows(path: &Path) -> Result<usize> {
     use std::io::Read;
+    // a device or a FIFO (trace.csv -> /dev/zero) never ends: a regular file only
+    if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+        return Err(crate::error::Error::input(format!(
+            "{}: not a regular file (a device, a FIFO or a socket)",
+            path.display()
+        )));
+    }
     let mut f = std::fs::File::open(path).at(path, "opening")?;
     let mut buf = vec![0u8; 1 << 16];
     let mut n = 0usize;

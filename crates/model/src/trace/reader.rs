@@ -2,14 +2,27 @@
 //! order), every cell a number (the `mode` column one of its labels), every row complete.
 //! [`TraceReader`] streams rows (memory bounded by one row); [`Trace`] holds them all.
 use super::schema::{Columns, Mode, Schema};
+use crate::error::input::read_line_capped;
 use crate::error::{Error, IoContext, Result};
 use crate::Real;
 use std::collections::HashMap;
-use std::io::{BufRead, BufReader};
+use std::io::BufReader;
 use std::path::{Path, PathBuf};
 
 fn bad(path: &Path, msg: String) -> Error {
     Error::input(format!("{}: {msg}", path.display()))
+}
+
+/// A line longer than any row erector writes (a crash's tail of NUL bytes): refused before
+/// it is held in memory (issue 31).
+fn too_long(path: &Path, n: usize) -> Error {
+    bad(
+        path,
+        format!(
+            "line {n}: longer than {} bytes, not a trace row (a damaged file?)",
+            crate::error::input::LINE_MAX
+        ),
+    )
 }
 
 /// A trace read row by row.
@@ -26,10 +39,19 @@ pub struct TraceReader {
 
 impl TraceReader {
     pub fn open(path: &Path) -> Result<TraceReader> {
+        if std::fs::metadata(path).is_ok_and(|m| !m.is_file()) {
+            return Err(bad(
+                path,
+                "not a regular file (a device, a FIFO or a socket)".into(),
+            ));
+        }
         let f = std::fs::File::open(path).at(path, "opening the trace")?;
         let mut input = BufReader::new(f);
         let mut first = String::new();
-        input.read_line(&mut first).at(path, "reading the trace")?;
+        let got = read_line_capped(&mut input, &mut first).at(path, "reading the trace")?;
+        if got.is_none() {
+            return Err(too_long(path, 1));
+        }
         if first.is_empty() {
             return Err(bad(path, "empty file: no header".into()));
         }
@@ -59,16 +81,15 @@ impl TraceReader {
     /// Reads the next row into `row` (the `mode` cell as NaN); `None` at the end. A row
     /// must end its line (the writer ends every one), and time must increase.
     pub fn next_row(&mut self, row: &mut Vec<Real>) -> Result<Option<Mode>> {
-        self.line.clear();
-        let got = self
-            .input
-            .read_line(&mut self.line)
+        let got = read_line_capped(&mut self.input, &mut self.line)
             .at(&self.path, "reading the trace")?;
-        if got == 0 {
-            return Ok(None);
-        }
         self.line_no += 1;
         let n = self.line_no;
+        match got {
+            None => return Err(too_long(&self.path, n)),
+            Some(0) => return Ok(None),
+            Some(_) => {}
+        }
         let Some(line) = self.line.strip_suffix('\n') else {
             return Err(bad(
                 &self.path,

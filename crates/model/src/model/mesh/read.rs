@@ -25,16 +25,19 @@ pub fn read(filename: &str, path: &Path, scale: &Vector3<Real>) -> Result<MeshSh
             format!(".{ext}")
         }));
     }
-    let bytes = std::fs::read(path).map_err(|e| match crate::error::environment_failure(&e) {
-        Some(os) => MeshIssue::ReadFailed {
-            path: path.into(),
-            os,
-        },
-        None => MeshIssue::Missing {
-            path: path.into(),
-            why: e.to_string(),
-        },
-    })?;
+    let bytes =
+        crate::error::input::read_bytes(path, crate::error::input::MESH_MAX).map_err(|e| {
+            match crate::error::environment_failure(&e) {
+                Some(os) => MeshIssue::ReadFailed {
+                    path: path.into(),
+                    os,
+                },
+                None => MeshIssue::Missing {
+                    path: path.into(),
+                    why: e.to_string(),
+                },
+            }
+        })?;
     // the parsers must never take the process down on a malformed file
     let parsed = std::panic::catch_unwind(|| {
         if ext == "stl" {
