@@ -164,6 +164,11 @@ fn every_numeric_key_has_a_stated_range() {
             );
         }
     }
+    // the walk finds every section `--set` takes (131 keys in paper.toml, 153 with a ring)
+    for (f, n) in [(PAPER, 131), (RING, 153)] {
+        let sc = scenario::load_scenario(Path::new(f), &[]).unwrap();
+        assert!(settable_numeric_keys(&sc).len() >= n, "{f}");
+    }
     for b in bounds::BOUNDS {
         assert!(
             b.lo.is_finite() && b.hi.is_finite() && b.lo < b.hi,
