@@ -147,6 +147,16 @@ fn the_projected_work_is_bounded_before_the_run() {
         ],
     );
     assert!(!d.exists());
+    for cmd in [&["compare"][..], &["montecarlo", "--runs", "2", "--traces"]] {
+        let args = [
+            cmd,
+            &["scenarios/paper.toml", "--quiet", "--out", s(&d)],
+            &set,
+        ]
+        .concat();
+        refused(&erector(&args), &["the trace would hold 3.600e6 rows"]);
+        assert!(!d.exists(), "{cmd:?}");
+    }
 }
 
 /// Every numeric key of the shipped scenarios has its row in the table, and every shipped

@@ -100,6 +100,8 @@ pub struct TraceDiff {
 /// `package_dirs`: the command line's `--package-path` roots.
 pub fn run(a: CompareArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     let (sc, urdf) = a.input.load(a.seed, None, package_dirs)?;
+    // the projected trace, before the directory is touched (issue 31)
+    super::check_trace_size(&crate::control::simulation(sim::build(&sc, &urdf)?))?;
     let out = a.out.dir(&format!("{}-compare", sc.name));
     if a.replay {
         super::replay::require_rerun(&out)?;
