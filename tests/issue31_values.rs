@@ -168,8 +168,9 @@ fn every_numeric_key_has_a_stated_range() {
         let keys = bounds::numeric_values(&sc);
         assert!(keys.len() > 100, "{f}: {} numeric values", keys.len());
         for (k, _) in keys {
+            let at_build = bounds::AT_BUILD.iter().any(|(b, _)| *b == k);
             assert!(
-                k == "seed" || bounds::bound(&k).is_some(),
+                k == "seed" || at_build || bounds::bound(&k).is_some(),
                 "{f}: {k} has no range"
             );
         }

@@ -35,7 +35,7 @@ const fn p(key: &'static str, lo: f64, hi: f64, why: &'static str) -> Bound {
 }
 
 /// At most this many plant steps in a run (`sim.t_end_s / sim.dt_s`): the paper's placement
-/// takes 3e4, a run of 1e8 is about a day of CPU here.
+/// takes 3e4 (0.7 s here), so 1e8 is about 40 min of one core.
 pub const MAX_STEPS: f64 = 1e8;
 /// At most this projected size of one run's trace (bytes): rows × columns × 20 bytes.
 pub const MAX_TRACE_BYTES: f64 = 2e9;
@@ -46,7 +46,7 @@ const T: f64 = 3600.0; // a time within the run: an hour (a placement takes 30 s
 const SHORT: &str = "a time within an hour of simulated time";
 
 mod table;
-pub use table::BOUNDS;
+pub use table::{AT_BUILD, BOUNDS};
 
 /// The bound of `key` (array elements and the tables of an array share their key).
 pub fn bound(key: &str) -> Option<&'static Bound> {
@@ -85,8 +85,8 @@ fn walk(key: &str, v: &toml::Value, out: &mut Vec<(String, f64)>) {
 /// Checks every numeric value against its key's range, then the projected step count.
 pub fn check(sc: &Scenario, file: &Path) -> Result<(), ScenarioError> {
     for (key, v) in numeric_values(sc) {
-        if key == "seed" {
-            continue; // any u64: a seed has no physical range
+        if key == "seed" || AT_BUILD.iter().any(|(k, _)| *k == key) {
+            continue; // any u64: a seed has no physical range; the joints' are the URDF's
         }
         let Some(r) = bound(&key) else {
             // a key without its row (tests/issue31_values.rs checks there is none): finite

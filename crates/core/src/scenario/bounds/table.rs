@@ -13,6 +13,13 @@ const TORQUE: f64 = 1e7; // N·m
 const STIFF: f64 = 1e12; // N/m, N·s/m: far stiffer than steel on concrete at these sizes
 const LEN: f64 = 100.0; // m: a tunnel's section is 3-15 m
 
+/// Keys whose range is the robot's, checked when the world is built (`sim::setup`, naming
+/// the joint): not in [`BOUNDS`].
+pub const AT_BUILD: &[(&str, &str)] = &[(
+    "robot.q_start",
+    "finite, each joint within its URDF limits (sim::setup names the joint)",
+)];
+
 #[rustfmt::skip]
 pub const BOUNDS: &[Bound] = &[
     b("sim.dt_s", 1e-6, 0.01, "a plant step of 1 µs to 10 ms, shipped: 0.25-1 ms"),
@@ -28,7 +35,6 @@ pub const BOUNDS: &[Bound] = &[
     p("sim.max_contact_force_n", 0.0, 1e9, "N"),
     p("sim.contact_recycle_distance_m", 0.0, 1.0, "m"),
     b("robot.q0_rad", -10.0, 10.0, "a joint position, rad or m"),
-    b("robot.q_start", -10.0, 10.0, "a joint position, rad or m"),
     b("model_error.mass", 0.0, 1.0, "a relative bound"),
     b("model_error.inertia", 0.0, 1.0, "a relative bound"),
     b("model_error.length", 0.0, 1.0, "a relative bound"),
