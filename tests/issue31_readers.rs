@@ -197,3 +197,26 @@ fn a_compare_directory_is_checked_half_by_half() {
         &["engine/summary.json", "not a finished run"],
     );
 }
+
+/// Class 4: a batch's journal that is a device (`runs.journal -> /dev/zero`) hung
+/// `--resume` (read whole, for ever); now exit 2 naming it, the finished files kept.
+#[test]
+fn a_journal_that_is_a_device_is_refused_on_resume() {
+    let d = fresh_tmp("issue31_readers", "journal");
+    let mc = |resume: bool| {
+        let mut a = vec!["montecarlo", "scenarios/paper.toml", "--runs", "2"];
+        a.extend(["--set", "sim.t_end_s=0.05", "--quiet", "--out", s(&d)]);
+        if resume {
+            a.push("--resume");
+        }
+        within(60, &a)
+    };
+    assert_eq!(
+        mc(false).status.code(),
+        Some(1),
+        "0.05 s fails its criteria"
+    );
+    std::os::unix::fs::symlink("/dev/zero", d.join("runs.journal")).unwrap();
+    refused(&mc(true), &["runs.journal", "not a regular file"]);
+    assert!(d.join("summary.json").is_file() && d.join("runs.csv").is_file());
+}

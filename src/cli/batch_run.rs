@@ -167,7 +167,7 @@ fn check_kept(
     list: &[Job],
     n_fields: usize,
 ) -> Result<(), Error> {
-    let csv = std::fs::read_to_string(out.join("runs.csv")).unwrap_or_default();
+    let csv = crate::error::input::read_table(&out.join("runs.csv")).unwrap_or_default();
     for (i, row) in kept {
         let file = match csv.lines().position(|l| l == row) {
             Some(k) => format!("{}: line {}", out.join("runs.csv").display(), k + 1),

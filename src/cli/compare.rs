@@ -111,7 +111,7 @@ pub fn run(a: CompareArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     let _lock = crate::output::lock_dir(&out)?;
     let manifest = out.join("compare.json");
     if !a.force {
-        if let Some(h) = std::fs::read_to_string(&manifest)
+        if let Some(h) = crate::error::input::read_text(&manifest, crate::error::input::TOML_MAX)
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
             .and_then(|v| v["scenario_hash"].as_str().map(String::from))

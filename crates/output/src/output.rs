@@ -93,10 +93,11 @@ pub fn holds(dir: &Path) -> Holds {
     if dir.join("batch.json").is_file() {
         return Holds::Batch;
     }
-    let hash = std::fs::read_to_string(dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["scenario_hash"].as_str().map(String::from));
+    let hash =
+        crate::error::input::read_text(&dir.join("summary.json"), crate::error::input::TOML_MAX)
+            .ok()
+            .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+            .and_then(|v| v["scenario_hash"].as_str().map(String::from));
     match hash {
         Some(h) => Holds::Run(h),
         None if dir.join("trace.csv").is_file() => Holds::Run(String::new()),

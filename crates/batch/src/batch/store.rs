@@ -31,8 +31,14 @@ fn checked(line: &str) -> String {
 
 /// The rows of a journal whose checksum holds (a line cut by a crash is dropped).
 fn read_journal(path: &Path, header: &str) -> Result<Vec<(usize, String)>> {
-    let Ok(text) = std::fs::read_to_string(path) else {
-        return Ok(Vec::new());
+    // none yet: no rows; a device, an oversized file or an endless line is refused
+    let text = match crate::error::input::read_table(path) {
+        Ok(t) => t,
+        Err(e) if e.kind() == std::io::ErrorKind::NotFound => return Ok(Vec::new()),
+        Err(e) => match crate::error::environment_failure(&e) {
+            Some(os) => return Err(crate::error::read_failed(path, os)),
+            None => return Err(Error::input(format!("{}: {e}", path.display()))),
+        },
     };
     let mut lines = text.split_inclusive('\n');
     match lines.next() {
@@ -80,9 +86,10 @@ impl BatchDir {
         crate::output::make_dir(out)?;
         let lock = lock_dir(out)?;
         let bj = out.join("batch.json");
-        let old: Option<serde_json::Value> = std::fs::read_to_string(&bj)
-            .ok()
-            .and_then(|t| serde_json::from_str(&t).ok());
+        let old: Option<serde_json::Value> =
+            crate::error::input::read_text(&bj, crate::error::input::TOML_MAX)
+                .ok()
+                .and_then(|t| serde_json::from_str(&t).ok());
         let differs = old
             .as_ref()
             .and_then(|o| SAME.iter().find(|k| o[**k] != meta[**k]).map(|k| (*k, o)));
@@ -110,7 +117,7 @@ impl BatchDir {
         let journal_path = out.join("runs.journal");
         let mut kept = Vec::new();
         if resume && old.is_some() {
-            if let Ok(text) = std::fs::read_to_string(out.join("runs.csv")) {
+            if let Ok(text) = crate::error::input::read_table(&out.join("runs.csv")) {
                 if text.lines().next() == Some(header.as_str()) {
                     parse_runs_csv(&text).map_err(|e| {
                         Error::input(format!("{}: {e}", out.join("runs.csv").display()))

@@ -105,7 +105,9 @@ fn summary_contact(dir: &Path) -> Option<String> {
 }
 
 fn summary_field(dir: &Path, key: &str) -> Option<String> {
-    let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
+    let text =
+        crate::error::input::read_text(&dir.join("summary.json"), crate::error::input::TOML_MAX)
+            .ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
     v.get(key)?.as_str().map(String::from)
 }

@@ -198,11 +198,14 @@ const CURVES: [(&str, &str, Real); 3] = [
 /// The columns the curves draw, read from the run's whole trace with min/max decimation
 /// to about 1500 points (a one-sample peak survives; every N-th row dropped it).
 pub fn curve_columns(r: &Replay) -> anyhow::Result<HashMap<String, Vec<Real>>> {
-    let rows = std::fs::read_to_string(r.scene.dir.join("summary.json"))
-        .ok()
-        .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
-        .and_then(|v| v["trace_rows"].as_u64())
-        .map(|n| n as usize);
+    let rows = crate::error::input::read_text(
+        &r.scene.dir.join("summary.json"),
+        crate::error::input::TOML_MAX,
+    )
+    .ok()
+    .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
+    .and_then(|v| v["trace_rows"].as_u64())
+    .map(|n| n as usize);
     let names: Vec<&str> = std::iter::once("t_s")
         .chain(CURVES.iter().map(|c| c.0))
         .collect();
