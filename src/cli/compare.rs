@@ -62,9 +62,10 @@ fn run_mode(
     let mut sc = sc.clone();
     sc.contact = mode;
     let b = sim::build(&sc, urdf)?;
+    let simulation = crate::control::simulation(b).with_stop(super::signals::stop().clone());
+    super::check_trace_size(&simulation)?;
     let d = RunDir::create(dir, &scenario::scenario_hash(&sc), force)?;
     d.write_scenario(&sc, urdf)?;
-    let simulation = crate::control::simulation(b).with_stop(super::signals::stop().clone());
     let mut w = d.trace_writer(&simulation.trace_schema())?;
     let r = sim::run::run(simulation, &mut w, |_| {})?;
     d.finish(Some(w), &r.summary)?;
@@ -99,6 +100,8 @@ pub struct TraceDiff {
 /// `package_dirs`: the command line's `--package-path` roots.
 pub fn run(a: CompareArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     let (sc, urdf) = a.input.load(a.seed, None, package_dirs)?;
+    // the projected trace, before the directory is touched (issue 31)
+    super::check_trace_size(&crate::control::simulation(sim::build(&sc, &urdf)?))?;
     let out = a.out.dir(&format!("{}-compare", sc.name));
     if a.replay {
         super::replay::require_rerun(&out)?;
@@ -108,7 +111,7 @@ pub fn run(a: CompareArgs, package_dirs: &[PathBuf]) -> anyhow::Result<()> {
     let _lock = crate::output::lock_dir(&out)?;
     let manifest = out.join("compare.json");
     if !a.force {
-        if let Some(h) = std::fs::read_to_string(&manifest)
+        if let Some(h) = crate::error::input::read_text(&manifest, crate::error::input::TOML_MAX)
             .ok()
             .and_then(|t| serde_json::from_str::<serde_json::Value>(&t).ok())
             .and_then(|v| v["scenario_hash"].as_str().map(String::from))

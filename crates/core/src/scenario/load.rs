@@ -187,7 +187,7 @@ pub fn load(
 
 /// Reads a scenario file and applies `key.path=value` overrides.
 pub fn load_scenario(path: &Path, sets: &[String]) -> Result<Scenario, ScenarioError> {
-    let text = std::fs::read_to_string(path)
+    let text = crate::error::input::read_text(path, crate::error::input::TOML_MAX)
         .map_err(|e| read_err(path, path, &e, format!("cannot read the file: {e}")))?;
     let mut sc: Scenario = match super::inherit::merged_table(&text, path)? {
         None => toml::from_str(&text).map_err(|e| toml_error(&text, path, &e))?,
@@ -295,7 +295,7 @@ pub fn apply_sets_as(
 
 /// The scenario as a TOML table with every section, also those left out of the written
 /// scenario while at their defaults (so that `--set` finds their keys).
-fn full_table(sc: &Scenario) -> Result<toml::Table, String> {
+pub(super) fn full_table(sc: &Scenario) -> Result<toml::Table, String> {
     let mut table = toml::Table::try_from(sc).map_err(|e| e.to_string())?;
     let value = |v: Result<toml::Value, toml::ser::Error>| v.map_err(|e| e.to_string());
     if !table.contains_key("stroke") {

@@ -83,8 +83,9 @@ pub fn run_dirs(dir: &Path) -> anyhow::Result<Vec<(String, PathBuf)>> {
         .map(|m| (m.to_string(), dir.join(m)))
         .filter(|(_, d)| is_run(d))
         .collect();
-    for (_, d) in &both {
-        crate::output::check_run_dir(d)?;
+    if !both.is_empty() {
+        // a compare directory: its manifest and both halves, each of its own mode
+        crate::output::check_compare_dir(dir)?;
     }
     if both.is_empty() {
         if !dir.is_dir() {
@@ -104,7 +105,9 @@ fn summary_contact(dir: &Path) -> Option<String> {
 }
 
 fn summary_field(dir: &Path, key: &str) -> Option<String> {
-    let text = std::fs::read_to_string(dir.join("summary.json")).ok()?;
+    let text =
+        crate::error::input::read_text(&dir.join("summary.json"), crate::error::input::TOML_MAX)
+            .ok()?;
     let v: serde_json::Value = serde_json::from_str(&text).ok()?;
     v.get(key)?.as_str().map(String::from)
 }
