@@ -24,6 +24,7 @@ for v in sweep_variants sweep_variants_doi10k; do
 done
 bash results/convergence/run.sh
 bash results/convergence/run_draws.sh
+bash results/sensing/run.sh
 bash results/sensorless/run.sh
 bash results/erector6/run.sh
 bash results/ring/run.sh

@@ -41,9 +41,10 @@ pub struct Ring {
     #[serde(default, skip_serializing_if = "RingFrame::is_slot")]
     pub frame: RingFrame,
     /// What the new segment meets in engine mode (issue 30): `plane` (default), the face as
-    /// one half-space, or `pieces`, the ring's convex pieces, whose coplanar edges (facet
-    /// boundaries, the joint behind the segment's middle) gave contact normals along the
-    /// face (a tangential wall, frozen by contact recycling: results/convergence/).
+    /// one plane (a box whose face is the ring's), or `pieces`, the ring's convex pieces,
+    /// whose coplanar edges (facet boundaries, the joint behind the segment's middle) gave
+    /// contact normals along the face (a tangential wall, kept by contact recycling:
+    /// results/convergence/draws/).
     pub face_contact: RingFace,
 }
 
