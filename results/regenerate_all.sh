@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Regenerates every committed result (about 60 minutes on 2 cores: results/convergence/draws 25, results/sensorless 15; results/bench.md: tools/bench_tables.py). Traces are not kept.
+# Regenerates every committed result (about 45 minutes on 2 cores, measured 39 without results/sensing (4): results/convergence/draws 12, results/sensorless 10; results/bench.md: tools/bench_tables.py). Traces are not kept.
 set -euo pipefail
 cd "$(dirname "$0")/.."
 cargo build --release -q

@@ -111,7 +111,8 @@ fn no_draw_picks_a_mode_of_the_contact_cache() {
 /// the last engine step's acceleration while the compensation differenced over its period.
 /// With the F/T averaged over the period it holds within the criterion's 5% of f_d (25 N).
 /// The hold is judged from 4 s after flush (10.8 s): 20 s leaves 5 s of it, some 25 of the
-/// former events (every 0.19 s).
+/// former events (every 0.19 s). Only the hold: at 500 Hz the push fails on every draw since
+/// the F/T's mean delays it by 0.5 ms (results/convergence/draws/README.md).
 #[test]
 fn the_hold_does_not_chatter_at_other_steps_and_rates() {
     for sets in [

@@ -179,8 +179,14 @@ fn the_loop_around_the_engine_does_not_allocate() {
     use erector::scenario::{load_scenario, ContactMode};
     use erector::sim;
     let path = concat!(env!("CARGO_MANIFEST_DIR"), "/scenarios/paper.toml");
-    for mode in [ContactMode::Engine, ContactMode::Analytic] {
-        let mut sc = load_scenario(path.as_ref(), &[]).unwrap();
+    // the third case: two engine steps a controller period, so the F/T's mean is taken
+    let halved = vec!["sim.dt_s=0.0005".to_string()];
+    for (mode, sets) in [
+        (ContactMode::Engine, vec![]),
+        (ContactMode::Analytic, vec![]),
+        (ContactMode::Engine, halved),
+    ] {
+        let mut sc = load_scenario(path.as_ref(), &sets).unwrap();
         sc.contact = mode;
         let urdf = sim::setup::resolve_urdf(&sc, path.as_ref());
         let b = sim::build(&sc, &urdf).unwrap();

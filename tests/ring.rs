@@ -54,13 +54,6 @@ fn side_radius(h: &HashMap<String, usize>, row: &[String], side: usize, y: f64) 
     w.x.hypot(w.z)
 }
 
-/// Three segments (slots 4, 3, 5 of the default ring): each placed, flush and at 500 N, its
-/// joints closed (gap within [−0.5, 1] mm: in contact, the engine's allowed penetration
-/// 0.5 mm) with radial steps under the 5 mm tolerance; and the build's own figures agree
-/// with the raw data: ring contact in ring.csv is the first `ring` row of the placement's
-/// trace (to one sample, 1 ms), the bolted pose is the trace's last row (exact: the same
-/// state), and every joint's radial step recomputed from placed.csv by the test's own
-/// geometry equals joints.csv's (1e-9 mm: the same arithmetic on the same numbers).
 /// The largest distance of a bolted segment's leading-face corners (`placed.csv` row `p`)
 /// from the unloaded face of `scenarios/ring.toml`'s ring behind, positive past the face.
 fn leading_face_from_ring_behind(ph: &HashMap<String, usize>, p: &[String]) -> f64 {
@@ -86,6 +79,13 @@ fn leading_face_from_ring_behind(ph: &HashMap<String, usize>, p: &[String]) -> f
     far
 }
 
+/// Three segments (slots 4, 3, 5 of the default ring): each placed, flush and at 500 N, its
+/// joints closed (gap within [−0.5, 1] mm: in contact, the engine's allowed penetration
+/// 0.5 mm) with radial steps under the 5 mm tolerance; and the build's own figures agree
+/// with the raw data: ring contact in ring.csv is the first `ring` row of the placement's
+/// trace (to one sample, 1 ms), the bolted pose is the trace's last row taken back by the
+/// ring behind's mount compression (issue 30), and every joint's radial step recomputed from placed.csv by the test's own
+/// geometry equals joints.csv's (1e-9 mm: the same arithmetic on the same numbers).
 #[test]
 fn three_segments_close_their_joints_and_the_figures_are_the_traces() {
     let dir = fresh_tmp("ring", "three");

@@ -55,15 +55,17 @@ def table():
         seeds = [s for s in ref if s in r]
         cells = []
         for k, _, scale, _, bound in OUTCOMES:
-            d = [abs(num(r[s], k) - num(ref[s], k)) * scale for s in seeds]
-            d = [x for x in d if not math.isnan(x)]
-            b = max(bound(num(ref[s], k) * scale) for s in seeds)
+            # per draw against its own bound; a draw without the value on either side counts
+            # as missing, said in the cell (never dropped silently)
+            pairs = [(abs(num(r[s], k) - num(ref[s], k)) * scale, bound(num(ref[s], k) * scale)) for s in seeds]
+            d = [x for x, _ in pairs if not math.isnan(x)]
+            missing = len(pairs) - len(d)
             if not d:
                 cells.append("-")
                 continue
-            ok = max(d) <= b
+            ok = all(x <= b for x, b in pairs if not math.isnan(x)) and missing == 0
             worst_ok &= ok or name != "shipped"
-            cells.append(f"{max(d):.3f} / {p95(d):.3f}" + ("" if ok else " **>**"))
+            cells.append(f"{max(d):.3f} / {p95(d):.3f}" + (f" ({missing} missing)" if missing else "") + ("" if ok else " **>**"))
         passed = sum(r[s]["pass"] == "true" for s in seeds)
         out.append(f"| {label} | {passed}/{len(seeds)} | " + " | ".join(cells) + " |")
     return out, worst_ok
@@ -77,10 +79,12 @@ def hold_table():
         dt = float(re.search(r"dt([0-9.]+)_", n).group(1))
         hz = int(re.search(r"_(\d+)hz", n).group(1))
         r = list(rows(n).values())
-        h = sorted(num(x, "force_y_hold_rms_error_n") for x in r)
-        p = [num(x, "force_y_push_rms_error_n") for x in r]
+        h = sorted(v for v in (num(x, "force_y_hold_rms_error_n") for x in r) if not math.isnan(v))
+        p = [v for v in (num(x, "force_y_push_rms_error_n") for x in r) if not math.isnan(v)]
+        # a run that never came flush has no hold: said in the draws column, not dropped
+        draws = f"{len(r)}" + (f" ({len(r) - len(h)} without a hold)" if len(h) < len(r) else "")
         passed = sum(x["pass"] == "true" for x in r)
-        out.append(f"| {dt * 1e3:g} ms | {hz} Hz | {len(r)} | {passed}/{len(r)} | {h[len(h) // 2]:.3f} / {max(h):.3f} | {max(p):.1f} |")
+        out.append(f"| {dt * 1e3:g} ms | {hz} Hz | {draws} | {passed}/{len(r)} | {h[len(h) // 2]:.3f} / {max(h):.3f} | {max(p):.1f} |")
     return out
 
 

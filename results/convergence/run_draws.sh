@@ -4,7 +4,7 @@
 # results/montecarlo/), and the hold at every pair of plant step and controller rate that
 # divides on the first 20 of them. Writes results/convergence/draws/<setting>/runs.csv, then
 # the tables of results/convergence/draws/README.md (tools/convergence_draws.py).
-# About 25 minutes on 2 cores.
+# About 12 minutes on 2 cores.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 cargo build --release -q

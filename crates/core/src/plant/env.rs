@@ -172,7 +172,9 @@ impl Environment {
 }
 
 /// The ring: one body (on an axial spring-damper mount in engine mode, else fixed) with one
-/// compound collider of all its pieces, and the pieces' half-space sets.
+/// compound collider of all its pieces, the face box the segment meets
+/// (`ring.face_contact = "plane"`; `(pieces, contact)`, the same handle twice otherwise), and
+/// the pieces' half-space sets.
 fn insert_ring(
     mb: &mut Multibody,
     sc: &Scenario,
@@ -242,8 +244,9 @@ fn insert_ring(
     // reaching 1 m beyond the outer radius (its edges far from any segment), so every contact
     // normal is the face's, recycled or not (issue 30); a half-space would do the same but
     // its infinite bounds keep rapier from ever recycling the pair (twice the run's cost).
-    // It also backs the joint gaps, a few mm under a rigid face 2 m wide; the probes still
-    // test ring material for the penetration they report.
+    // It also backs the joint gaps, a few mm under a rigid face 2 m wide, and a face that
+    // overhangs r1 or r2; the probes still test ring material for the penetration they report.
+    // In analytic mode it gives no response (solver groups) and only says the ring is near.
     let (reach, depth) = (ring.sector.r2 + 1.0, sc.ring.width_m / 2.0);
     let face = ColliderBuilder::cuboid(reach, depth, reach)
         .position(Pose::from_translation(Vector::new(0.0, depth, 0.0)))

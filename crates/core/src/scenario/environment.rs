@@ -40,7 +40,8 @@ pub struct Ring {
     /// joints at `stagger_deg + k · 360/segments` from the crown.
     #[serde(default, skip_serializing_if = "RingFrame::is_slot")]
     pub frame: RingFrame,
-    /// What the new segment meets in engine mode (issue 30): `plane` (default), the face as
+    /// What the new segment meets (issue 30; in analytic mode it only gates the probes, which
+    /// test ring material): `plane` (default), the face as
     /// one plane (a box whose face is the ring's), or `pieces`, the ring's convex pieces,
     /// whose coplanar edges (facet boundaries, the joint behind the segment's middle) gave
     /// contact normals along the face (a tangential wall, kept by contact recycling:

@@ -114,10 +114,13 @@ impl Loop {
     /// Sense, as the hardware delivers at the sample `t`: the encoders (joint positions and
     /// the drives' velocities) and the stroke sensors latch the truth at `t`; the F/T sensor
     /// delivers the mean of its element's wrench over the engine steps of the period that
-    /// ends at `t` (a boxcar anti-aliasing filter). Its inertial part is then the payload's
-    /// mean acceleration over the period, `(v_k - v_{k-1}) / T`: the finite difference of
-    /// latched velocities the controller's compensation takes (issue 30: the last engine
-    /// step's acceleration against it was 91 N RMS off at dt 0.25 ms, 1 kHz).
+    /// ends at `t` (a boxcar anti-aliasing filter). Its acceleration part is then the
+    /// payload's mean acceleration over the period, `(v_k - v_{k-1}) / T`: the finite
+    /// difference of latched velocities the controller's compensation takes (issue 30: the
+    /// last engine step's acceleration against it was 91 N RMS off at dt 0.25 ms, 1 kHz).
+    /// The weight and the ω terms are averaged over the period's orientations (the
+    /// compensation takes them at the sample's), and the range clips the mean, not each
+    /// step.
     pub(super) fn sense(&mut self, t: Real) -> Iso {
         let (x_ws, (mut f_s, mut t_s)) = self.element_wrench();
         let (sf, st, n) = self.ft_sum;
