@@ -201,20 +201,7 @@ fn an_infinite_value_in_a_reader_is_refused_not_a_hang() {
         &["runs.csv: line 3: column ring.rot_x_rad: 'inf' is not a finite number"],
     );
     let run = d.join("run");
-    let o = erector(&[
-        "run",
-        "scenarios/paper.toml",
-        "--set",
-        "sim.t_end_s=0.05",
-        "--quiet",
-        "--out",
-        s(&run),
-    ]);
-    assert!(
-        matches!(o.status.code(), Some(0) | Some(1)),
-        "{}",
-        stderr(&o)
-    );
+    short_run(&run);
     let trace = run.join("trace.csv");
     let rows = std::fs::read_to_string(&trace).unwrap().lines().count() - 1;
     set_trace_cell(&trace, rows, "t_s", "inf");

@@ -3,7 +3,6 @@
 //! and compare directories checked by their content.
 mod common;
 use common::*;
-use std::path::Path;
 use std::process::Output;
 use std::time::{Duration, Instant};
 
@@ -98,20 +97,6 @@ fn files_over_their_cap_are_refused() {
         &within(20, &["check", s(&f)]),
         &["huge.toml", "larger than the 16 MiB"],
     );
-}
-
-/// A short paper run into `dir` (0.05 s: exit 1, too short for the criteria).
-fn short_run(dir: &Path) {
-    let o = erector(&[
-        "run",
-        "scenarios/paper.toml",
-        "--set",
-        "sim.t_end_s=0.05",
-        "--quiet",
-        "--out",
-        s(dir),
-    ]);
-    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
 }
 
 /// Class 4: a trace whose tail is NUL bytes without a newline (what a crash can leave; the

@@ -131,3 +131,17 @@ pub fn paper(sets: &[&str]) -> erector::sim::Built {
     let urdf = erector::sim::setup::resolve_urdf(&sc, path.as_ref());
     erector::sim::build(&sc, &urdf).unwrap()
 }
+
+/// A short paper run into `dir` (0.05 s: exit 1, too short for the criteria).
+pub fn short_run(dir: &Path) {
+    let o = erector(&[
+        "run",
+        "scenarios/paper.toml",
+        "--set",
+        "sim.t_end_s=0.05",
+        "--quiet",
+        "--out",
+        s(dir),
+    ]);
+    assert!(matches!(o.status.code(), Some(0 | 1)), "{}", stderr(&o));
+}
