@@ -122,12 +122,15 @@ impl Loop {
     /// compensation takes them at the sample's), and the range clips the mean, not each
     /// step.
     pub(super) fn sense(&mut self, t: Real) -> Iso {
-        let (x_ws, (mut f_s, mut t_s)) = self.element_wrench();
+        // the period's mean when steps were summed (the last of them is this state), else now
         let (sf, st, n) = self.ft_sum;
-        if n > 0 {
-            (f_s, t_s) = (sf / n as Real, st / n as Real);
+        let (x_ws, (f_s, t_s)) = if n > 0 {
             self.ft_sum = (V3::zeros(), V3::zeros(), 0);
-        }
+            let x = self.b.plant.truth().link_pose(self.sensor_link);
+            (x, (sf / n as Real, st / n as Real))
+        } else {
+            self.element_wrench()
+        };
         let truth = self.b.plant.truth();
         truth.q_into(&mut self.q);
         truth.qd_into(&mut self.qd);
